@@ -1,0 +1,43 @@
+/* ----------------------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+   Plugin entry point: registers every style of src/PAIR_CAPILLARY.
+------------------------------------------------------------------------- */
+
+#include "lammpsplugin.h"
+#include "version.h"
+
+#include "fix_capillary_bridge.h"
+#include "pair_granular_capillary.h"
+
+using namespace LAMMPS_NS;
+
+static Pair *pair_granular_capillary_creator(LAMMPS *lmp)
+{
+  return new PairGranularCapillary(lmp);
+}
+
+static Fix *fix_capillary_bridge_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixCapillaryBridge(lmp, argc, argv);
+}
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  lammpsplugin_t plugin;
+  auto register_plugin = (lammpsplugin_regfunc) regfunc;
+
+  plugin.version = LAMMPS_VERSION;
+  plugin.style = "pair";
+  plugin.name = "granular/capillary";
+  plugin.info = "granular contacts with capillary bridges and lubrication (CAPILLARY)";
+  plugin.author = "CAPILLARY developers";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_granular_capillary_creator;
+  plugin.handle = handle;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "CAPILLARY/BRIDGE";
+  plugin.info = "internal store of capillary bridges (CAPILLARY)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_capillary_bridge_creator;
+  (*register_plugin)(&plugin, lmp);
+}

@@ -1,0 +1,73 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   Internal fix CAPILLARY/BRIDGE: the store of liquid bridges.
+
+   A bridge is a first-class record on BOTH of its atoms (partner tag and
+   volume), like a bond with newton_bond off.  The records move with the
+   atoms (exchange), survive sorting and restarts, and are independent of
+   the neighbour list, so a bridge lives on past the skin until its gap
+   exceeds the rupture distance.  Created and owned by pair_style
+   granular/capillary; users read its outputs (see doc/design.md).
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(CAPILLARY/BRIDGE,FixCapillaryBridge);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_CAPILLARY_BRIDGE_H
+#define LMP_FIX_CAPILLARY_BRIDGE_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixCapillaryBridge : public Fix {
+ public:
+  FixCapillaryBridge(class LAMMPS *, int, char **);
+  ~FixCapillaryBridge() override;
+  int setmask() override;
+
+  // per-atom bridge records, sized atom->nmax x maxbridge
+  int maxbridge;
+  int *nbridge;         // number of bridges of each atom (ghosts: via forward comm)
+  tagint **partner;     // partner atom ID of each bridge
+  double **volume;      // liquid volume of each bridge
+
+  // global state, identical on every rank; written to restart
+  bigint nformed, nruptured, ndrained;    // cumulative bridge events
+  double vdrained;                        // liquid removed from the system by drainage
+  int initialised;                        // 1 once the initial distribution was made
+  int liquid_index;                       // index of d_liquid in atom->dvector (set by pair)
+
+  int add_bridge(int i, tagint jtag, double v);       // 0 if full
+  int remove_bridge(int i, tagint jtag, double &v);   // 0 if absent
+  int find_bridge(int i, tagint jtag) const;          // slot or -1
+
+  void update_output();    // copy counts into vector_atom
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double compute_vector(int) override;
+  double memory_usage() override;
+
+ private:
+  double *nbridge_out;    // per-atom output (a double copy of nbridge)
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

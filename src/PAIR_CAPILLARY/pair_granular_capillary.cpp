@@ -1,0 +1,1004 @@
+/* ----------------------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+   pair_style granular/capillary -- see doc/pair_granular_capillary.rst
+------------------------------------------------------------------------- */
+
+#include "pair_granular_capillary.h"
+
+#include "capillary_law.h"
+#include "fix_capillary_bridge.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "math_const.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+using namespace LAMMPS_NS;
+
+static const char FIXID[] = "CAPILLARY_BRIDGES";
+static const int DEFAULT_MAXBRIDGE = 24;
+
+// Comm API of 29Sep2021; later LAMMPS versions renamed it (CMake detects which).
+#ifdef CAPILLARY_NEW_COMM_API
+#define CAP_FORWARD_COMM_FIX(f) comm->forward_comm(f)
+#else
+#define CAP_FORWARD_COMM_FIX(f) comm->forward_comm_fix(f)
+#endif
+
+namespace {
+// one bridge event, ordered by the pair of IDs, so every rank processes the
+// same events in the same order whatever the decomposition
+struct Event {
+  tagint lo, hi;
+  double v, share_lo, share_hi, liq_lo, liq_hi;
+  bool operator<(const Event &o) const { return lo < o.lo || (lo == o.lo && hi < o.hi); }
+};
+const int EVSIZE = 7;
+
+void push_event(std::vector<double> &buf, tagint lo, tagint hi, double v, double slo, double shi,
+                double llo, double lhi)
+{
+  buf.push_back((double) lo);
+  buf.push_back((double) hi);
+  buf.push_back(v);
+  buf.push_back(slo);
+  buf.push_back(shi);
+  buf.push_back(llo);
+  buf.push_back(lhi);
+}
+
+std::vector<Event> unpack_events(const std::vector<double> &buf)
+{
+  std::vector<Event> ev(buf.size() / EVSIZE);
+  for (size_t k = 0; k < ev.size(); k++) {
+    const double *b = &buf[k * EVSIZE];
+    ev[k] = {(tagint) b[0], (tagint) b[1], b[2], b[3], b[4], b[5], b[6]};
+  }
+  return ev;
+}
+
+bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairGranularCapillary::PairGranularCapillary(LAMMPS *lmp) : PairGranular(lmp)
+{
+  // three more single() outputs: capillary force, lubrication force, bridge volume
+  delete[] svector;
+  single_extra = 15;
+  svector = new double[single_extra];
+
+  cap_set = cap_on = lub_on = contact_hooke = nullptr;
+  gamma_s = theta = vbridge = cdecay = kap = drupt = eta = delta0 = nullptr;
+  kn_est = gn_est = nullptr;
+  maxbridge = DEFAULT_MAXBRIDGE;
+  liquid_index = -1;
+  liquid_active = 0;
+  need_setup = 1;
+  map_stamp = -1;
+  fix_final = 0;
+
+  // the bridge store exists from now on, so that thermo_style and dump can name
+  // its outputs before the first run; init_style() re-creates it once, which
+  // applies maxbridge and picks up its state from a restart file
+  modify->add_fix(fmt::format("{} all CAPILLARY/BRIDGE {}", FIXID, maxbridge));
+  fixb = dynamic_cast<FixCapillaryBridge *>(modify->fix[modify->find_fix(FIXID)]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+PairGranularCapillary::~PairGranularCapillary()
+{
+  if (fixb && modify->find_fix(FIXID) >= 0) modify->delete_fix(FIXID);
+  memory->destroy(cap_set);
+  memory->destroy(cap_on);
+  memory->destroy(lub_on);
+  memory->destroy(contact_hooke);
+  memory->destroy(gamma_s);
+  memory->destroy(theta);
+  memory->destroy(vbridge);
+  memory->destroy(cdecay);
+  memory->destroy(kap);
+  memory->destroy(drupt);
+  memory->destroy(eta);
+  memory->destroy(delta0);
+  memory->destroy(kn_est);
+  memory->destroy(gn_est);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularCapillary::allocate_liquid()
+{
+  if (cap_set) return;
+  const int n = atom->ntypes + 1;
+  memory->create(cap_set, n, n, "pair:cap_set");
+  memory->create(cap_on, n, n, "pair:cap_on");
+  memory->create(lub_on, n, n, "pair:lub_on");
+  memory->create(contact_hooke, n, n, "pair:contact_hooke");
+  memory->create(gamma_s, n, n, "pair:gamma_s");
+  memory->create(theta, n, n, "pair:theta");
+  memory->create(vbridge, n, n, "pair:vbridge");
+  memory->create(cdecay, n, n, "pair:cdecay");
+  memory->create(kap, n, n, "pair:kappa");
+  memory->create(drupt, n, n, "pair:drupt");
+  memory->create(eta, n, n, "pair:eta");
+  memory->create(delta0, n, n, "pair:delta0");
+  memory->create(kn_est, n, n, "pair:kn_est");
+  memory->create(gn_est, n, n, "pair:gn_est");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      cap_set[i][j] = cap_on[i][j] = lub_on[i][j] = contact_hooke[i][j] = 0;
+      gamma_s[i][j] = theta[i][j] = vbridge[i][j] = kap[i][j] = drupt[i][j] = 0.0;
+      eta[i][j] = delta0[i][j] = kn_est[i][j] = gn_est[i][j] = 0.0;
+      cdecay[i][j] = 0.9;
+    }
+}
+
+/* ----------------------------------------------------------------------
+   pair_style granular/capillary [cutoff] [maxbridge N]
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::settings(int narg, char **arg)
+{
+  std::vector<char *> pass;
+  cutoff_arg.clear();
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "maxbridge") == 0) {
+      if (iarg + 2 > narg)
+        error->all(FLERR, "Illegal pair_style granular/capillary command: maxbridge needs a value");
+      maxbridge = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (maxbridge < 1 || maxbridge > 1000)
+        error->all(FLERR, "Illegal pair_style granular/capillary command: maxbridge {} "
+                   "must be between 1 and 1000", arg[iarg + 1]);
+      iarg += 2;
+    } else {
+      const double c = utils::numeric(FLERR, arg[iarg], false, lmp);
+      if (!(c > 0.0) || !std::isfinite(c))
+        error->all(FLERR, "Illegal pair_style granular/capillary command: cutoff {} "
+                   "must be positive", arg[iarg]);
+      if (!pass.empty())
+        error->all(FLERR, "Illegal pair_style granular/capillary command: unknown argument {}",
+                   arg[iarg]);
+      cutoff_arg = arg[iarg];
+      pass.push_back(arg[iarg]);
+      iarg++;
+    }
+  }
+  PairGranular::settings((int) pass.size(), pass.data());
+}
+
+/* ----------------------------------------------------------------------
+   split pair_coeff args into the granular part (passed on to
+   PairGranular::coeff) and the liquid keywords (parsed here)
+
+   capillary gamma_s theta_deg | capillary liquid NAME [file F]
+   volume V_b     decay c      lubrication eta delta0 | lubrication liquid NAME delta0
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::coeff(int narg, char **arg)
+{
+  if (narg < 3) error->all(FLERR, "Incorrect args for pair_coeff granular/capillary: too few");
+  if (!allocated) allocate();
+  allocate_liquid();
+
+  const char *cmd = "pair_coeff granular/capillary";
+  std::vector<char *> granular = {arg[0], arg[1]};
+
+  int has_cap = 0, has_lub = 0, has_vol = 0;
+  double g = 0.0, th_deg = 0.0, vb = 0.0, c = 0.9, visc = 0.0, d0 = 0.0;
+  int kn_known = 0;
+  double kn = 0.0, gn = 0.0;
+
+  // liquid database lookup: name -> (gamma, eta, theta_deg)
+  auto lookup_liquid = [&](const std::string &name, const std::string &file, double &lg,
+                           double &leta, double &lth) {
+    std::string path = utils::get_potential_file_path(file);
+    if (path.empty())
+      error->all(FLERR, "{}: cannot find liquid file {} (set LAMMPS_POTENTIALS or give "
+                 "'file PATH')", cmd, file);
+    int found = 0;
+    if (comm->me == 0) {
+      FILE *fp = fopen(path.c_str(), "r");
+      char line[1024];
+      while (fp && fgets(line, sizeof(line), fp)) {
+        auto words = utils::split_words(utils::trim_comment(line));
+        if (words.size() < 4 || words[0] != name) continue;
+        lg = std::stod(words[1]);
+        leta = std::stod(words[2]);
+        lth = std::stod(words[3]);
+        found = 1;
+        break;
+      }
+      if (fp) fclose(fp);
+    }
+    MPI_Bcast(&found, 1, MPI_INT, 0, world);
+    if (!found) error->all(FLERR, "{}: liquid {} not found in {}", cmd, name, path);
+    MPI_Bcast(&lg, 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&leta, 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&lth, 1, MPI_DOUBLE, 0, world);
+  };
+  auto need = [&](int iarg, int n, const char *kw) {
+    if (iarg + n > narg)
+      error->all(FLERR, "{}: keyword {} needs {} value(s)", cmd, kw, n);
+  };
+  auto num = [&](const char *s) { return utils::numeric(FLERR, s, false, lmp); };
+
+  int iarg = 2;
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (kw == "capillary") {
+      need(iarg, 3, "capillary");
+      if (strcmp(arg[iarg + 1], "liquid") == 0) {
+        std::string file = "liquids.capillary";
+        int n = 3;
+        if (iarg + 4 < narg && strcmp(arg[iarg + 3], "file") == 0) {
+          file = arg[iarg + 4];
+          n = 5;
+        }
+        double le;
+        lookup_liquid(arg[iarg + 2], file, g, le, th_deg);
+        iarg += n;
+      } else {
+        g = num(arg[iarg + 1]);
+        th_deg = num(arg[iarg + 2]);
+        iarg += 3;
+      }
+      if (!finite_nonneg(g))
+        error->all(FLERR, "{}: surface tension {} must be finite and >= 0", cmd, g);
+      if (!std::isfinite(th_deg) || th_deg < 0.0 || th_deg >= 90.0)
+        error->all(FLERR, "{}: contact angle {} deg must be in [0, 90)", cmd, th_deg);
+      has_cap = 1;
+    } else if (kw == "volume") {
+      need(iarg, 2, "volume");
+      vb = num(arg[iarg + 1]);
+      if (!std::isfinite(vb) || vb <= 0.0)
+        error->all(FLERR, "{}: bridge volume {} must be finite and > 0", cmd, arg[iarg + 1]);
+      has_vol = 1;
+      iarg += 2;
+    } else if (kw == "decay") {
+      need(iarg, 2, "decay");
+      c = num(arg[iarg + 1]);
+      if (!std::isfinite(c) || c <= 0.0)
+        error->all(FLERR, "{}: decay prefactor {} must be finite and > 0", cmd, arg[iarg + 1]);
+      iarg += 2;
+    } else if (kw == "lubrication") {
+      need(iarg, 3, "lubrication");
+      if (strcmp(arg[iarg + 1], "liquid") == 0) {
+        need(iarg, 4, "lubrication liquid");
+        std::string file = "liquids.capillary";
+        int n = 4;
+        if (iarg + 5 < narg && strcmp(arg[iarg + 4], "file") == 0) {
+          file = arg[iarg + 5];
+          n = 6;
+        }
+        double lg, lth;
+        lookup_liquid(arg[iarg + 2], file, lg, visc, lth);
+        d0 = num(arg[iarg + 3]);
+        iarg += n;
+      } else {
+        visc = num(arg[iarg + 1]);
+        d0 = num(arg[iarg + 2]);
+        iarg += 3;
+      }
+      if (!finite_nonneg(visc))
+        error->all(FLERR, "{}: viscosity {} must be finite and >= 0", cmd, visc);
+      if (!std::isfinite(d0) || d0 <= 0.0)
+        error->all(FLERR, "{}: asperity length delta0 {} must be finite and > 0", cmd, d0);
+      has_lub = 1;
+    } else {
+      // granular part: remember the normal stiffness of hooke for the stability warning
+      if (iarg == 2 && (kw == "hooke") && iarg + 2 < narg) {
+        kn = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        gn = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        kn_known = 1;
+      }
+      granular.push_back(arg[iarg]);
+      iarg++;
+    }
+  }
+
+  if ((has_cap || has_lub) && !has_vol)
+    error->all(FLERR, "{}: capillary/lubrication need the bridge volume: add 'volume V_b'", cmd);
+  if (has_vol && !has_cap)
+    error->all(FLERR, "{}: 'volume' given without 'capillary gamma_s theta'", cmd);
+  if (has_lub && !has_cap)
+    error->all(FLERR, "{}: lubrication acts only through bridges: add 'capillary ...'", cmd);
+  if (granular.size() < 3)
+    error->all(FLERR, "{}: missing the granular contact model (e.g. hooke kn damp ...)", cmd);
+
+  PairGranular::coeff((int) granular.size(), granular.data());
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double th = th_deg * MathConst::MY_PI / 180.0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      cap_set[i][j] = 1;
+      cap_on[i][j] = has_cap;
+      lub_on[i][j] = has_lub && visc > 0.0;
+      gamma_s[i][j] = g;
+      theta[i][j] = th;
+      vbridge[i][j] = vb;
+      cdecay[i][j] = c;
+      eta[i][j] = visc;
+      delta0[i][j] = d0;
+      kap[i][j] = Capillary::kappa(g, th);
+      drupt[i][j] = has_cap ? Capillary::rupture_distance(vb, th) : 0.0;
+      contact_hooke[i][j] = kn_known;
+      kn_est[i][j] = kn;
+      gn_est[i][j] = gn;
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularCapillary::init_style()
+{
+  if (!atom->sphere_flag || !atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "pair_style granular/capillary requires atom_style sphere "
+               "(per-atom radius and rmass)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "pair_style granular/capillary requires ghost velocities: "
+               "add 'comm_modify vel yes'");
+
+  PairGranular::init_style();
+
+  int any = 0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) any |= cap_on[i][j];
+
+  int flag, cols;
+  liquid_index = atom->find_custom("liquid", flag, cols);
+  if (any && (liquid_index < 0 || flag != 1 || cols != 0))
+    error->all(FLERR, "pair_style granular/capillary requires the per-atom double "
+               "'d_liquid': add 'fix ID all property/atom d_liquid ghost yes'");
+
+  if (!fix_final) {
+    modify->add_fix(fmt::format("{} all CAPILLARY/BRIDGE {}", FIXID, maxbridge));
+    fix_final = 1;
+  }
+  const int ifix = modify->find_fix(FIXID);
+  fixb = (ifix >= 0) ? dynamic_cast<FixCapillaryBridge *>(modify->fix[ifix]) : nullptr;
+  if (!fixb)
+    error->all(FLERR, "pair_style granular/capillary: its fix {} was deleted or replaced", FIXID);
+  if (fixb->maxbridge != maxbridge)
+    error->all(FLERR, "pair_style granular/capillary: maxbridge cannot change after the "
+               "first run ({} -> {})", fixb->maxbridge, maxbridge);
+  fixb->liquid_index = liquid_index;
+  liquid_active = any && liquid_index >= 0;
+
+  // A bridge reaches R_i + R_j + d_rupt, beyond the contact cut-off of the size
+  // neighbour list.  Its partner is found among the ghosts, so the ghost cut-off
+  // (not the pair cut-off) must cover that reach plus the skin.  The neighbour
+  // list, its bins and so the contact forces stay exactly those of pair granular.
+  double reach = 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (!cap_on[i][j]) continue;
+      const double ri = MAX(maxrad_dynamic[i], maxrad_frozen[i]);
+      const double rj = MAX(maxrad_dynamic[j], maxrad_frozen[j]);
+      reach = MAX(reach, ri + rj + drupt[i][j]);
+    }
+  if (liquid_active && reach + neighbor->skin > comm->cutghostuser) {
+    comm->cutghostuser = reach + neighbor->skin;
+    if (comm->me == 0)
+      utils::logmesg(lmp, "pair granular/capillary: ghost cutoff set to {:.8g} "
+                     "(largest bridge reach {:.8g} + skin)\n", comm->cutghostuser, reach);
+  }
+  need_setup = 1;
+  map_stamp = -1;
+
+  stability_warning();
+}
+
+/* ----------------------------------------------------------------------
+   mix: a type pair not set explicitly inherits the liquid coefficients
+   only when i,i and j,j agree; otherwise it stays dry
+------------------------------------------------------------------------- */
+
+double PairGranularCapillary::init_one(int i, int j)
+{
+  double cutoff = PairGranular::init_one(i, j);
+
+  if (!cap_set[i][j]) {
+    const bool same = cap_set[i][i] && cap_set[j][j] && cap_on[i][i] == cap_on[j][j] &&
+        lub_on[i][i] == lub_on[j][j] && gamma_s[i][i] == gamma_s[j][j] &&
+        theta[i][i] == theta[j][j] && vbridge[i][i] == vbridge[j][j] &&
+        cdecay[i][i] == cdecay[j][j] && eta[i][i] == eta[j][j] && delta0[i][i] == delta0[j][j];
+    const int s = same ? i : 0;
+    cap_on[i][j] = s ? cap_on[s][s] : 0;
+    lub_on[i][j] = s ? lub_on[s][s] : 0;
+    gamma_s[i][j] = s ? gamma_s[s][s] : 0.0;
+    theta[i][j] = s ? theta[s][s] : 0.0;
+    vbridge[i][j] = s ? vbridge[s][s] : 0.0;
+    cdecay[i][j] = s ? cdecay[s][s] : 0.9;
+    eta[i][j] = s ? eta[s][s] : 0.0;
+    delta0[i][j] = s ? delta0[s][s] : 0.0;
+    kap[i][j] = s ? kap[s][s] : 0.0;
+    drupt[i][j] = s ? drupt[s][s] : 0.0;
+    contact_hooke[i][j] = 0;
+  }
+  cap_on[j][i] = cap_on[i][j];
+  lub_on[j][i] = lub_on[i][j];
+  gamma_s[j][i] = gamma_s[i][j];
+  theta[j][i] = theta[i][j];
+  vbridge[j][i] = vbridge[i][j];
+  cdecay[j][i] = cdecay[i][j];
+  eta[j][i] = eta[i][j];
+  delta0[j][i] = delta0[i][j];
+  kap[j][i] = kap[i][j];
+  drupt[j][i] = drupt[i][j];
+  contact_hooke[j][i] = contact_hooke[i][j];
+  kn_est[j][i] = kn_est[i][j];
+  gn_est[j][i] = gn_est[i][j];
+
+  return cutoff;
+}
+
+/* ----------------------------------------------------------------------
+   WARNING if the time step exceeds the critical step of the stiffest
+   contact spring-dashpot or lubrication dashpot on the lightest pair
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::stability_warning()
+{
+  double mmin = HUGE_VAL, rmin = HUGE_VAL, rmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    mmin = MIN(mmin, atom->rmass[i]);
+    rmin = MIN(rmin, atom->radius[i]);
+    rmax = MAX(rmax, atom->radius[i]);
+  }
+  double one[2] = {mmin, rmin}, all[2];
+  MPI_Allreduce(one, all, 2, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&rmax, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (!std::isfinite(all[0]) || all[0] <= 0.0) return;
+  const double meff = 0.5 * all[0];
+  double dtc = HUGE_VAL, dtl = HUGE_VAL;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (contact_hooke[i][j])
+        dtc = MIN(dtc, Capillary::critical_step_contact(kn_est[i][j], gn_est[i][j], meff));
+      if (lub_on[i][j]) {
+        const double c = Capillary::lubrication_coeff(0.0, eta[i][j], rmax, delta0[i][j]);
+        dtl = MIN(dtl, Capillary::critical_step_dashpot(c, meff));
+      }
+    }
+  if (comm->me == 0) {
+    if (update->dt > dtc)
+      error->warning(FLERR, "pair granular/capillary: timestep {:.6g} exceeds the critical "
+                     "step {:.6g} of the contact spring-dashpot (lightest pair)", update->dt, dtc);
+    if (update->dt > dtl)
+      error->warning(FLERR, "pair granular/capillary: timestep {:.6g} exceeds the critical "
+                     "step {:.6g} of the lubrication dashpot at the asperity cut-off",
+                     update->dt, dtl);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularCapillary::compute(int eflag, int vflag)
+{
+  PairGranular::compute(eflag, vflag);
+  if (!liquid_active) return;
+  if (need_setup) setup_liquid();
+  if (!liquid_active) return;
+  bridge_events();
+  bridge_forces();
+}
+
+/* ----------------------------------------------------------------------
+   first force call of a run: is there liquid at all? initial bridges?
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::setup_liquid()
+{
+  need_setup = 0;
+  const double *liq = atom->dvector[liquid_index];
+  const int nlocal = atom->nlocal;
+  int wet = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!std::isfinite(liq[i]) || liq[i] < 0.0)
+      error->one(FLERR, "pair granular/capillary: atom {} has invalid d_liquid {}",
+                 atom->tag[i], liq[i]);
+    if (liq[i] > 0.0 || fixb->nbridge[i] > 0) wet = 1;
+  }
+  int anywet;
+  MPI_Allreduce(&wet, &anywet, 1, MPI_INT, MPI_MAX, world);
+  if (!anywet) {
+    // dry deck: the liquid model costs nothing for the rest of this run
+    liquid_active = 0;
+    return;
+  }
+  if (!fixb->initialised) {
+    initial_bridges();
+    fixb->initialised = 1;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   (re)build the map tag -> index of wet or bridged local and ghost atoms;
+   the ghost liquid and bridge counts are refreshed first
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::refresh_partner_map()
+{
+  CAP_FORWARD_COMM_FIX(fixb);
+  const bigint stamp = neighbor->lastcall;
+  if (stamp == map_stamp) return;
+  map_stamp = stamp;
+  const int nall = atom->nlocal + atom->nghost;
+  const double *liq = atom->dvector[liquid_index];
+  const tagint *tag = atom->tag;
+  tagmap.clear();
+  tagnext.assign(nall, -1);
+  for (int i = nall - 1; i >= 0; i--) {
+    if (!(liq[i] > 0.0) && fixb->nbridge[i] == 0) continue;
+    auto it = tagmap.find(tag[i]);
+    if (it == tagmap.end()) {
+      tagmap.emplace(tag[i], i);
+    } else {
+      tagnext[i] = it->second;
+      it->second = i;
+    }
+  }
+}
+
+int PairGranularCapillary::closest_partner(int i, tagint jtag)
+{
+  auto it = tagmap.find(jtag);
+  if (it == tagmap.end()) return -1;
+  double **x = atom->x;
+  int best = -1;
+  double rbest = HUGE_VAL;
+  for (int j = it->second; j >= 0; j = tagnext[j]) {
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    if (rsq < rbest) {
+      rbest = rsq;
+      best = j;
+    }
+  }
+  return best;
+}
+
+/* ----------------------------------------------------------------------
+   the homogeneous initial distribution: a bridge between every pair of
+   wet atoms whose gap is at most d_rupt, paid by both in proportion to radius
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::initial_bridges()
+{
+  refresh_partner_map();
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const double *liq = atom->dvector[liquid_index];
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+
+  std::vector<int> wet;
+  for (int j = 0; j < nall; j++)
+    if (liq[j] > 0.0) wet.push_back(j);
+
+  std::vector<double> cand, rupt;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(liq[i] > 0.0)) continue;
+    for (int j : wet) {
+      if (tag[j] <= tag[i] && j < nlocal) continue;    // local pairs once
+      if (tag[j] == tag[i]) continue;
+      const int ti = type[i], tj = type[j];
+      if (!cap_on[ti][tj]) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double gap = sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
+      if (gap > drupt[ti][tj]) continue;
+      if (fixb->find_bridge(i, tag[j]) >= 0) continue;
+      const double v = vbridge[ti][tj];
+      const double si = Capillary::liquid_share(v, radius[i], radius[j]);
+      const double sj = Capillary::liquid_share(v, radius[j], radius[i]);
+      if (tag[i] < tag[j])
+        push_event(cand, tag[i], tag[j], v, si, sj, liq[i], liq[j]);
+      else
+        push_event(cand, tag[j], tag[i], v, sj, si, liq[j], liq[i]);
+    }
+  }
+  resolve_events(rupt, cand);
+}
+
+/* ----------------------------------------------------------------------
+   ruptures (gap > d_rupt, judged by the owner of the lower ID) and
+   candidate new bridges (touching pairs of wet atoms that can pay)
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::bridge_events()
+{
+  refresh_partner_map();
+  const int nlocal = atom->nlocal;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const double *liq = atom->dvector[liquid_index];
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+
+  std::vector<double> rupt, cand;
+  for (int i = 0; i < nlocal; i++) {
+    for (int m = 0; m < fixb->nbridge[i]; m++) {
+      const tagint jt = fixb->partner[i][m];
+      if (jt < tag[i]) continue;
+      const int j = closest_partner(i, jt);
+      if (j < 0)
+        error->one(FLERR, "pair granular/capillary: bridge partner {} of atom {} is not a "
+                   "ghost here; increase the ghost cutoff (comm_modify cutoff)", jt, tag[i]);
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double gap = sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
+      const double v = fixb->volume[i][m];
+      const double dr = Capillary::rupture_distance(v, theta[type[i]][type[j]]);
+      if (gap > dr)
+        push_event(rupt, tag[i], jt, v, Capillary::liquid_share(v, radius[i], radius[j]),
+                   Capillary::liquid_share(v, radius[j], radius[i]), 0.0, 0.0);
+    }
+  }
+
+  // new bridges form only on contact; dry atoms are skipped before their neighbours
+  const int inum = list->inum;
+  const int *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!(liq[i] > 0.0)) continue;
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(liq[j] > 0.0)) continue;
+      const int ti = type[i], tj = type[j];
+      if (!cap_on[ti][tj]) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double radsum = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
+      if (fixb->find_bridge(i, tag[j]) >= 0) continue;
+      const double v = vbridge[ti][tj];
+      const double si = Capillary::liquid_share(v, radius[i], radius[j]);
+      const double sj = Capillary::liquid_share(v, radius[j], radius[i]);
+      if (liq[i] < si || liq[j] < sj) continue;
+      if (tag[i] < tag[j])
+        push_event(cand, tag[i], tag[j], v, si, sj, liq[i], liq[j]);
+      else
+        push_event(cand, tag[j], tag[i], v, sj, si, liq[j], liq[i]);
+    }
+  }
+  resolve_events(rupt, cand);
+}
+
+/* ----------------------------------------------------------------------
+   every rank sees every event of the step, sorted by ID pair, and applies
+   those of its own atoms: the decisions do not depend on the decomposition.
+   Formation is greedy in ID order against a ledger of each atom's free
+   liquid (after this step's ruptures): a pair forms if both can pay.
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vector<double> &cand)
+{
+  // one collective per step: how many events are there anywhere?
+  int mine[2] = {(int) rupt.size(), (int) cand.size()}, tot[2];
+  MPI_Allreduce(mine, tot, 2, MPI_INT, MPI_SUM, world);
+  if (tot[0] == 0 && tot[1] == 0) {
+    fixb->update_output();
+    return;
+  }
+  const int nprocs = comm->nprocs;
+  auto gather = [&](std::vector<double> &buf) {
+    if (nprocs == 1) return;
+    std::vector<int> counts(nprocs), displs(nprocs, 0);
+    int n = (int) buf.size();
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+    for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+    std::vector<double> all(displs[nprocs - 1] + counts[nprocs - 1]);
+    MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                   MPI_DOUBLE, world);
+    buf.swap(all);
+  };
+  if (tot[0]) gather(rupt);
+  if (tot[1]) gather(cand);
+
+  std::vector<Event> rev = unpack_events(rupt), cev = unpack_events(cand);
+  std::sort(rev.begin(), rev.end());
+  std::sort(cev.begin(), cev.end());
+  cev.erase(std::unique(cev.begin(), cev.end(),
+                        [](const Event &a, const Event &b) { return a.lo == b.lo && a.hi == b.hi; }),
+            cev.end());
+
+  // ledger of free liquid of the atoms that want new bridges
+  std::map<tagint, double> ledger;
+  for (const Event &e : cev) {
+    ledger.emplace(e.lo, e.liq_lo);
+    ledger.emplace(e.hi, e.liq_hi);
+  }
+  for (const Event &e : rev) {
+    auto a = ledger.find(e.lo), b = ledger.find(e.hi);
+    if (a != ledger.end()) a->second += e.share_lo;
+    if (b != ledger.end()) b->second += e.share_hi;
+  }
+  std::vector<Event> formed;
+  for (const Event &e : cev) {
+    double &llo = ledger[e.lo], &lhi = ledger[e.hi];
+    if (llo >= e.share_lo && lhi >= e.share_hi) {
+      llo -= e.share_lo;
+      lhi -= e.share_hi;
+      formed.push_back(e);
+    }
+  }
+
+  // apply to owned atoms
+  double *liq = atom->dvector[liquid_index];
+  const int nlocal = atom->nlocal;
+  auto owned = [&](tagint t) {
+    auto it = tagmap.find(t);
+    if (it == tagmap.end()) return -1;
+    for (int j = it->second; j >= 0; j = tagnext[j])
+      if (j < nlocal) return j;
+    return -1;
+  };
+  for (const Event &e : rev) {
+    double v;
+    int i = owned(e.lo);
+    if (i >= 0 && fixb->remove_bridge(i, e.hi, v)) liq[i] += e.share_lo;
+    i = owned(e.hi);
+    if (i >= 0 && fixb->remove_bridge(i, e.lo, v)) liq[i] += e.share_hi;
+  }
+  for (const Event &e : formed) {
+    int i = owned(e.lo);
+    if (i >= 0) {
+      if (!fixb->add_bridge(i, e.hi, e.v))
+        error->one(FLERR, "pair granular/capillary: atom {} has more than {} bridges; "
+                   "raise pair_style ... maxbridge", e.lo, maxbridge);
+      liq[i] -= e.share_lo;
+    }
+    i = owned(e.hi);
+    if (i >= 0) {
+      if (!fixb->add_bridge(i, e.lo, e.v))
+        error->one(FLERR, "pair granular/capillary: atom {} has more than {} bridges; "
+                   "raise pair_style ... maxbridge", e.hi, maxbridge);
+      liq[i] -= e.share_hi;
+    }
+  }
+  fixb->nruptured += (bigint) rev.size();
+  fixb->nformed += (bigint) formed.size();
+  fixb->update_output();
+}
+
+/* ----------------------------------------------------------------------
+   capillary and lubrication forces of every bridge, applied by each owner
+   to its own atom (the pair is evaluated from both sides: no reverse comm)
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::bridge_forces()
+{
+  const int nlocal = atom->nlocal;
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+
+  for (int i = 0; i < nlocal; i++) {
+    for (int m = 0; m < fixb->nbridge[i]; m++) {
+      const int j = closest_partner(i, fixb->partner[i][m]);
+      if (j < 0)
+        error->one(FLERR, "pair granular/capillary: bridge partner {} of atom {} is not a "
+                   "ghost here; increase the ghost cutoff (comm_modify cutoff)",
+                   fixb->partner[i][m], tag[i]);
+      const int ti = type[i], tj = type[j];
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double r = sqrt(dx * dx + dy * dy + dz * dz);
+      const double gap = r - radius[i] - radius[j];
+      const double vb = fixb->volume[i][m];
+      const double rg = Capillary::geometric_radius(radius[i], radius[j]);
+      // while the bridge exists the law applies (its rupture was judged above)
+      const double lambda = Capillary::decay_length(vb, radius[i], radius[j], cdecay[ti][tj]);
+      double fn = -Capillary::capillary_force(gap, kap[ti][tj], rg, lambda, HUGE_VAL);
+      if (lub_on[ti][tj]) {
+        const double vn = -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy +
+                            (v[i][2] - v[j][2]) * dz) / r;
+        fn += Capillary::lubrication_force(gap, vn, eta[ti][tj], rg, delta0[ti][tj]);
+      }
+      const double fpair = fn / r;
+      const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
+      f[i][0] += fx;
+      f[i][1] += fy;
+      f[i][2] += fz;
+      // half of the pair virial from each side
+      if (vflag_either) {
+        const double vv[6] = {0.5 * dx * fx, 0.5 * dy * fy, 0.5 * dz * fz,
+                              0.5 * dx * fy, 0.5 * dx * fz, 0.5 * dy * fz};
+        if (vflag_global)
+          for (int k = 0; k < 6; k++) virial[k] += vv[k];
+        if (vflag_atom)
+          for (int k = 0; k < 6; k++) vatom[i][k] += vv[k];
+      }
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   drainage (fix agglomerate): the atoms lose their bridges and free liquid
+   for good; partners keep nothing of those bridges either
+------------------------------------------------------------------------- */
+
+double PairGranularCapillary::drain_atoms(const std::vector<tagint> &tags)
+{
+  if (!fixb || liquid_index < 0 || tags.empty()) return 0.0;
+  refresh_partner_map();
+  double *liq = atom->dvector[liquid_index];
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  std::vector<tagint> sorted(tags);
+  std::sort(sorted.begin(), sorted.end());
+  auto drained = [&](tagint t) { return std::binary_search(sorted.begin(), sorted.end(), t); };
+
+  double one[2] = {0.0, 0.0};    // liquid removed, bridges removed (counted once)
+  for (int i = 0; i < nlocal; i++) {
+    const bool self = drained(tag[i]);
+    for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
+      const tagint jt = fixb->partner[i][m];
+      if (!self && !drained(jt)) continue;
+      double v;
+      fixb->remove_bridge(i, jt, v);
+      // the bridge's liquid is counted once, by its lower-ID atom
+      if (tag[i] < jt) {
+        one[0] += v;
+        one[1] += 1.0;
+      }
+    }
+    if (self) {
+      one[0] += liq[i];
+      liq[i] = 0.0;
+    }
+  }
+  double all[2];
+  MPI_Allreduce(one, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  fixb->vdrained += all[0];
+  fixb->ndrained += (bigint) all[1];
+  fixb->update_output();
+  return all[0];
+}
+
+/* ----------------------------------------------------------------------
+   single(): contact force of pair granular plus the bridge terms, if a
+   bridge links i and j; svector[12..14] = capillary, lubrication, volume
+------------------------------------------------------------------------- */
+
+double PairGranularCapillary::single(int i, int j, int itype, int jtype, double rsq,
+                                     double factor_coul, double factor_lj, double &fforce)
+{
+  PairGranular::single(i, j, itype, jtype, rsq, factor_coul, factor_lj, fforce);
+  svector[12] = svector[13] = svector[14] = 0.0;
+  if (!fixb || !liquid_active) return 0.0;
+  const int m = fixb->find_bridge(i, atom->tag[j]);
+  if (m < 0) return 0.0;
+  double **x = atom->x, **v = atom->v;
+  const double *radius = atom->radius;
+  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+  const double r = sqrt(rsq);
+  const double gap = r - radius[i] - radius[j];
+  const double vb = fixb->volume[i][m];
+  const double rg = Capillary::geometric_radius(radius[i], radius[j]);
+  const double lambda = Capillary::decay_length(vb, radius[i], radius[j], cdecay[itype][jtype]);
+  const double fc = Capillary::capillary_force(gap, kap[itype][jtype], rg, lambda, HUGE_VAL);
+  double fl = 0.0;
+  if (lub_on[itype][jtype]) {
+    const double vn =
+        -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy + (v[i][2] - v[j][2]) * dz) / r;
+    fl = Capillary::lubrication_force(gap, vn, eta[itype][jtype], rg, delta0[itype][jtype]);
+  }
+  fforce += (fl - fc) / r;
+  svector[12] = -fc;
+  svector[13] = fl;
+  svector[14] = vb;
+  return 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularCapillary::write_restart_settings(FILE *fp)
+{
+  int n = (int) cutoff_arg.size();
+  fwrite(&maxbridge, sizeof(int), 1, fp);
+  fwrite(&n, sizeof(int), 1, fp);
+  if (n) fwrite(cutoff_arg.data(), 1, n, fp);
+}
+
+void PairGranularCapillary::read_restart_settings(FILE *fp)
+{
+  int n = 0;
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &maxbridge, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &n, sizeof(int), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&maxbridge, 1, MPI_INT, 0, world);
+  MPI_Bcast(&n, 1, MPI_INT, 0, world);
+  std::vector<char> s(n + 1, '\0');
+  if (comm->me == 0 && n) utils::sfread(FLERR, s.data(), 1, n, fp, nullptr, error);
+  MPI_Bcast(s.data(), n + 1, MPI_CHAR, 0, world);
+  cutoff_arg = s.data();
+  std::vector<char *> pass;
+  if (n) pass.push_back(s.data());
+  PairGranular::settings((int) pass.size(), pass.data());
+}
+
+void PairGranularCapillary::write_restart(FILE *fp)
+{
+  PairGranular::write_restart(fp);
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      int iv[4] = {cap_set[i][j], cap_on[i][j], lub_on[i][j], contact_hooke[i][j]};
+      double dv[9] = {gamma_s[i][j], theta[i][j], vbridge[i][j], cdecay[i][j], eta[i][j],
+                      delta0[i][j], kn_est[i][j], gn_est[i][j], 0.0};
+      fwrite(iv, sizeof(int), 4, fp);
+      fwrite(dv, sizeof(double), 9, fp);
+    }
+}
+
+void PairGranularCapillary::read_restart(FILE *fp)
+{
+  PairGranular::read_restart(fp);
+  allocate_liquid();
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      int iv[4];
+      double dv[9];
+      if (comm->me == 0) {
+        utils::sfread(FLERR, iv, sizeof(int), 4, fp, nullptr, error);
+        utils::sfread(FLERR, dv, sizeof(double), 9, fp, nullptr, error);
+      }
+      MPI_Bcast(iv, 4, MPI_INT, 0, world);
+      MPI_Bcast(dv, 9, MPI_DOUBLE, 0, world);
+      cap_set[i][j] = iv[0];
+      cap_on[i][j] = iv[1];
+      lub_on[i][j] = iv[2];
+      contact_hooke[i][j] = iv[3];
+      gamma_s[i][j] = dv[0];
+      theta[i][j] = dv[1];
+      vbridge[i][j] = dv[2];
+      cdecay[i][j] = dv[3];
+      eta[i][j] = dv[4];
+      delta0[i][j] = dv[5];
+      kn_est[i][j] = dv[6];
+      gn_est[i][j] = dv[7];
+      kap[i][j] = Capillary::kappa(gamma_s[i][j], theta[i][j]);
+      drupt[i][j] = cap_on[i][j] ? Capillary::rupture_distance(vbridge[i][j], theta[i][j]) : 0.0;
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void *PairGranularCapillary::extract(const char *str, int &dim)
+{
+  dim = 2;
+  if (strcmp(str, "vbridge") == 0) return (void *) vbridge;
+  if (strcmp(str, "drupt") == 0) return (void *) drupt;
+  dim = 0;
+  return nullptr;
+}
+
+double PairGranularCapillary::memory_usage()
+{
+  return PairGranular::memory_usage() +
+      (double) tagnext.size() * sizeof(int) + (double) tagmap.size() * 2 * sizeof(tagint);
+}

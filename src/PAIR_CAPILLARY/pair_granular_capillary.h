@@ -1,0 +1,92 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   pair_style granular/capillary: the contacts of pair_style granular
+   (inherited, not copied) plus pendular liquid bridges: the capillary
+   force of Richefeu, El Youssoufi and Radjai (2006), rupture at the Lian
+   et al. (1993) distance with redistribution of the liquid, and
+   lubrication with an asperity cut-off.  See doc/pair_granular_capillary.rst
+   and doc/design.md.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(granular/capillary,PairGranularCapillary);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_GRANULAR_CAPILLARY_H
+#define LMP_PAIR_GRANULAR_CAPILLARY_H
+
+#include "pair_granular.h"
+
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairGranularCapillary : public PairGranular {
+ public:
+  PairGranularCapillary(class LAMMPS *);
+  ~PairGranularCapillary() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  double memory_usage() override;
+  void *extract(const char *, int &) override;
+
+  // for fix agglomerate and other clients of the bridge graph
+  class FixCapillaryBridge *bridges() const { return fixb; }
+  int closest_partner(int i, tagint jtag);    // local/ghost index of partner, -1 if absent
+  void refresh_partner_map();
+  // remove every bridge of the listed atoms (global IDs, same list on all
+  // ranks) without returning their liquid, and zero the atoms' free liquid:
+  // drainage of particles that left the agglomerate.  Returns the drained volume.
+  double drain_atoms(const std::vector<tagint> &tags);
+
+ protected:
+  // per type pair liquid coefficients (index [i][j], 1-based, symmetric)
+  int **cap_set;        // 1 if our keywords were given for i,j
+  int **cap_on;         // capillary force active
+  double **gamma_s, **theta, **vbridge, **cdecay, **kap, **drupt;
+  int **lub_on;
+  double **eta, **delta0;
+  int **contact_hooke;    // 1 if the normal model is hooke (for the stability estimate)
+  double **kn_est, **gn_est;
+
+  int maxbridge;
+  std::string cutoff_arg;
+  int liquid_index;
+  int liquid_active;    // 1 if any atom is wet or bridged and any pair has liquid terms
+  int need_setup;
+  int fix_final;    // 1 once init_style() has made the bridge store final
+
+  class FixCapillaryBridge *fixb;
+
+  // tag -> local/ghost index of wet or bridged atoms; images chained in next
+  std::unordered_map<tagint, int> tagmap;
+  std::vector<int> tagnext;
+  bigint map_stamp;
+
+  void allocate_liquid();
+  void setup_liquid();
+  void initial_bridges();
+  void bridge_events();
+  void resolve_events(std::vector<double> &ruptures, std::vector<double> &candidates);
+  void bridge_forces();
+  void stability_warning();
+  int parse_liquid_args(int narg, char **arg, int iarg, std::vector<char *> &granular);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

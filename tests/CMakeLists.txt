@@ -1,0 +1,6 @@
+find_package(GTest REQUIRED)
+add_executable(test_capillary_law unit/test_capillary_law.cpp)
+target_include_directories(test_capillary_law PRIVATE ${CMAKE_SOURCE_DIR}/src/PAIR_CAPILLARY)
+target_link_libraries(test_capillary_law PRIVATE GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(test_capillary_law TEST_PREFIX "unit.")

@@ -1,0 +1,223 @@
+"""Many-particle deck tests on a periodic wet cloud: Newton's third law and
+momentum, serial against MPI, restart, skin independence, and identity with
+pair granular when dry."""
+import os
+import random
+import unittest
+
+import captest as ct
+
+DMIN = 8e-4
+V = 2.7e-11
+
+
+def cloud_data(a=1.3e-3, n=(5, 5, 4), seed=1):
+    """Data file: beads on a jittered cubic lattice filling a periodic box,
+    diameters uniform in [d_min, 1.5 d_min], random velocities (same for any
+    number of ranks, since the file fixes every ID)."""
+    rng = random.Random(seed)
+    lines = ["wet cloud for CAPILLARY tests", "", f"{n[0]*n[1]*n[2]} atoms", "1 atom types",
+             f"0 {n[0]*a!r} xlo xhi", f"0 {n[1]*a!r} ylo yhi", f"0 {n[2]*a!r} zlo zhi", "",
+             "Atoms # sphere", ""]
+    vel = ["", "Velocities", ""]
+    k = 0
+    for iz in range(n[2]):
+        for iy in range(n[1]):
+            for ix in range(n[0]):
+                k += 1
+                d = DMIN * (1 + 0.5 * rng.random())
+                x = [(i + 0.5) * a + 1e-4 * (2 * rng.random() - 1) for i in (ix, iy, iz)]
+                lines.append(f"{k} 1 {d!r} 2600 {x[0]!r} {x[1]!r} {x[2]!r}")
+                v = [0.5 * (2 * rng.random() - 1) for _ in range(3)]
+                vel.append(f"{k} {v[0]!r} {v[1]!r} {v[2]!r} 0 0 0")
+    return "\n".join(lines + vel) + "\n"
+
+
+def cloud(pair="capillary", skin=0.4 * DMIN, a=1.3e-3, liquid=4 * V, steps=0, dump_every=0,
+          body="", lub=True, setup=True):
+    """The deck for the cloud of cloud_data(a); the data file is passed as cloud.data."""
+    lubkw = "lubrication 1e-3 4e-7" if lub else ""
+    if pair == "capillary":
+        ps = "pair_style granular/capillary"
+        pc = ("pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity"
+              f" capillary 0.073 0 volume {V} {lubkw}")
+    elif pair == "capillary-nokw":
+        ps = "pair_style granular/capillary"
+        pc = "pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity"
+    elif pair == "granular-nohist":
+        ps = "pair_style granular"
+        pc = "pair_coeff * * hooke 1e6 0.8 tangential linear_nohistory 1.0 0.3 damping velocity"
+    elif pair == "capillary-nohist":
+        ps = "pair_style granular/capillary"
+        pc = ("pair_coeff * * hooke 1e6 0.8 tangential linear_nohistory 1.0 0.3 damping velocity"
+              f" capillary 0.073 0 volume {V} {lubkw}")
+    else:
+        ps = "pair_style granular"
+        pc = "pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity"
+    head = ct.header() + f"""
+units si
+atom_style sphere
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+fix liq all property/atom d_liquid ghost yes
+read_data cloud.data
+set type 1 d_liquid {liquid}
+"""
+    if not setup:
+        head = ""
+    return head + f"""
+neighbor {skin} bin
+neigh_modify every 1 delay 0 check yes
+{ps}
+{pc}
+timestep 5e-7
+fix nve all nve/sphere
+{body}
+"""
+
+
+def run_cloud(nprocs=1, workdir=None, **kw):
+    a = kw.get("a", 1.3e-3)
+    return ct.run(cloud(**kw), nprocs=nprocs, workdir=workdir,
+                  extra_files={"cloud.data": cloud_data(a)})
+
+
+STATS = ('variable nb equal f_CAPILLARY_BRIDGES[1]\n'
+         'variable vbr equal f_CAPILLARY_BRIDGES[2]\n'
+         'variable free equal f_CAPILLARY_BRIDGES[3]\n'
+         'variable nf equal f_CAPILLARY_BRIDGES[4]\n'
+         'variable nr equal f_CAPILLARY_BRIDGES[5]\n'
+         'variable tot equal f_CAPILLARY_BRIDGES[8]\n')
+
+
+def compare_dumps(tc, a, b, tol):
+    cols, da = ct.read_dump(a)
+    _, db = ct.read_dump(b)
+    tc.assertEqual(sorted(da), sorted(db))
+    fmax = max(max(abs(v) for v in row[0:3]) for row in da.values())
+    tc.assertGreater(fmax, 0.0)
+    worst = 0.0
+    for i in da:
+        for k in range(3):
+            worst = max(worst, abs(da[i][k] - db[i][k]) / fmax)
+    tc.assertLess(worst, tol, f"max force difference {worst:g} of max |f|")
+    return worst
+
+
+class Cloud(ct.DeckTest):
+    def test_newton_and_momentum(self):
+        body = STATS + """
+variable fabs atom abs(fx)+abs(fy)+abs(fz)
+compute fs all reduce sum fx fy fz
+compute fa all reduce sum v_fabs
+variable px equal mass(all)*vcm(all,x)
+variable py equal mass(all)*vcm(all,y)
+variable pz equal mass(all)*vcm(all,z)
+fix pr all print 200 "CAP s ${nb} $(c_fs[1]:%.17g) $(c_fs[2]:%.17g) $(c_fs[3]:%.17g) $(c_fa:%.17g) $(v_px:%.17g) $(v_py:%.17g) $(v_pz:%.17g) ${nf} ${nr}" screen yes
+run 4000
+"""
+        out, _ = run_cloud(body=body)
+        rows = ct.values(out, "s")
+        self.assertGreaterEqual(len(rows), 20)
+        self.assertGreater(rows[0][0], 50, "the cloud should start with many bridges")
+        self.assertGreater(rows[-1][9] + rows[-1][8], 0, "no bridge event happened")
+        p0 = rows[0][5:8]
+        pscale = max(abs(x) for x in p0) + 1e-30
+        for r in rows:
+            for k in range(3):
+                self.assertLess(abs(r[1 + k]), 1e-12 * r[4], "sum of forces")
+                self.assertLess(abs(r[5 + k] - p0[k]), 1e-10 * pscale + 1e-22, "momentum")
+
+    def test_serial_equals_mpi(self):
+        body = STATS + """
+run 600
+write_dump all custom final.dump id fx fy fz x y z d_liquid modify sort id format float %.17g
+print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
+"""
+        out1, w1 = run_cloud(body=body, nprocs=1)
+        out2, w2 = run_cloud(body=body, nprocs=2)
+        self.assertIn("with 2 MPI tasks", out2)
+        s1, s2 = ct.values(out1, "s")[0], ct.values(out2, "s")[0]
+        self.assertEqual(s1[0], s2[0], "bridge count")
+        self.assertEqual(s1[3], s2[3], "bridges formed")
+        self.assertEqual(s1[4], s2[4], "bridges ruptured")
+        for k in (1, 2, 5):
+            self.assertRel(s1[k], s2[k], 1e-12, "liquid")
+        compare_dumps(self, os.path.join(w1, "final.dump"), os.path.join(w2, "final.dump"), 1e-10)
+        # liquid per atom identical too
+        _, d1 = ct.read_dump(os.path.join(w1, "final.dump"))
+        _, d2 = ct.read_dump(os.path.join(w2, "final.dump"))
+        for i in d1:
+            self.assertAlmostEqual(d1[i][6], d2[i][6], delta=1e-12 * V)
+
+    def test_restart_continues(self):
+        # N steps, restart, M steps against N + M steps in one go.  M is short: after
+        # a restart the neighbour lists are rebuilt in another order, and the dense
+        # granular dynamics amplify that round-off within a few hundred steps.
+        n, m = 300, 20
+        dump = ("write_dump all custom final.dump id fx fy fz x y z d_liquid "
+                "f_CAPILLARY_BRIDGES modify sort id format float %.17g\n")
+        pr = 'print "CAP s ${nb} $(v_vbr:%.17g) ${nf} ${nr} $(v_tot:%.17g)"\n'
+        # (run 0 recomputes the forces as a setup does: pair granular's forces at
+        # the last step of a run and at the next setup differ by its history update)
+        out_a, wa = run_cloud(body=STATS + f"run {n}\nrun 0\n" + dump.replace("final", "half") +
+                              f"run {m}\n" + dump + pr)
+        out_b1, wb = run_cloud(body=STATS + f"run {n}\nwrite_restart half.restart\n" + pr)
+        deck2 = ct.header() + f"""
+read_restart half.restart
+comm_modify vel yes
+fix liq all property/atom d_liquid ghost yes
+neighbor {0.4*DMIN} bin
+neigh_modify every 1 delay 0 check yes
+timestep 5e-7
+fix nve all nve/sphere
+""" + STATS + "run 0\n" + dump.replace("final", "half") + f"run {m}\n" + dump + pr
+        out_b, _ = ct.run(deck2, workdir=wb)
+        self.assertIn("fix style: CAPILLARY/BRIDGE", out_b, "bridge state not restored")
+        s_half = ct.values(out_b1, "s")[0]
+        self.assertGreater(s_half[0], 50)
+        self.assertGreater(s_half[3], 0, "no rupture before the restart: test vacuous")
+        # the per-atom state right after read_restart: forces, liquid, bridge counts
+        _, ha = ct.read_dump(os.path.join(wa, "half.dump"))
+        _, hb = ct.read_dump(os.path.join(wb, "half.dump"))
+        for i in ha:
+            self.assertEqual(ha[i][6:], hb[i][6:], f"atom {i} liquid/bridges after restart")
+        compare_dumps(self, os.path.join(wa, "half.dump"), os.path.join(wb, "half.dump"), 1e-10)
+        # and the continued run
+        sa, sb = ct.values(out_a, "s")[0], ct.values(out_b, "s")[0]
+        self.assertEqual(sa[0], sb[0])
+        self.assertEqual(sa[2], sb[2])
+        self.assertEqual(sa[3], sb[3])
+        self.assertRel(sa[1], sb[1], 1e-12)
+        self.assertRel(sa[4], sb[4], 1e-14)
+        compare_dumps(self, os.path.join(wa, "final.dump"), os.path.join(wb, "final.dump"), 1e-10)
+
+    def test_skin_independence(self):
+        series = []
+        for skin in (0.1, 0.3, 1.0):
+            body = STATS + 'fix pr all print 100 "CAP s ${nb} ${nf} ${nr}" screen yes\nrun 3000\n'
+            out, _ = run_cloud(skin=skin * DMIN, body=body)
+            series.append(ct.values(out, "s"))
+        self.assertGreater(series[0][-1][2], 0, "no rupture happened: the test would be vacuous")
+        for s in series[1:]:
+            self.assertEqual(s, series[0])
+
+    def test_dry_identical_to_pair_granular(self):
+        dump = ("run 400\nwrite_dump all custom final.dump id fx fy fz x y z modify sort id "
+                "format float %.17g\n")
+        # a denser cloud, so that many contacts are active at the end
+        a = 1.1e-3
+        _, wg = run_cloud(pair="granular", a=a, body=dump)
+        _, wc = run_cloud(pair="capillary-nokw", a=a, body=dump)
+        _, wd = run_cloud(pair="capillary", a=a, liquid=0.0, body=dump)
+        # no liquid keywords: the very same arithmetic as pair granular
+        compare_dumps(self, os.path.join(wg, "final.dump"), os.path.join(wc, "final.dump"), 1e-12)
+        # liquid keywords but every atom dry: the same contact forces; the neighbour
+        # list is the same too (bridges reach their partners through the ghost
+        # cut-off, not the pair cut-off), so the runs stay together
+        compare_dumps(self, os.path.join(wg, "final.dump"), os.path.join(wd, "final.dump"), 1e-12)
+
+
+if __name__ == "__main__":
+    unittest.main()
