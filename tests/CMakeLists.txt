@@ -1,6 +1,34 @@
+# ---- unit tests of the physics (no LAMMPS) ----------------------------------
 find_package(GTest REQUIRED)
 add_executable(test_capillary_law unit/test_capillary_law.cpp)
 target_include_directories(test_capillary_law PRIVATE ${CMAKE_SOURCE_DIR}/src/PAIR_CAPILLARY)
 target_link_libraries(test_capillary_law PRIVATE GTest::gtest GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(test_capillary_law TEST_PREFIX "unit.")
+
+# ---- deck tests: LAMMPS with the plugin loaded ------------------------------
+if(EXISTS /usr/bin/python3)
+  set(CAP_PYTHON /usr/bin/python3)    # Debian's, which has numpy and matplotlib
+else()
+  find_program(CAP_PYTHON python3 REQUIRED)
+endif()
+find_program(CAP_MPIRUN mpirun)
+set(CAPILLARY_COMPILED_IN_LMP "" CACHE FILEPATH "lmp with CAPILLARY compiled in (tools/build-compiled-in.sh)")
+if(NOT LAMMPS_BINARY)
+  message(WARNING "LAMMPS_BINARY not set: the deck tests are not registered")
+  return()
+endif()
+set(_env "CAPILLARY_LMP=${LAMMPS_BINARY}" "CAPILLARY_PLUGIN=$<TARGET_FILE:capillaryplugin>"
+         "CAPILLARY_MPIRUN=${CAP_MPIRUN}" "CAPILLARY_SOURCE=${CMAKE_SOURCE_DIR}")
+file(GLOB _decktests ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
+foreach(_t ${_decktests})
+  get_filename_component(_name ${_t} NAME_WE)
+  string(REGEX REPLACE "^test_" "" _short ${_name})
+  add_test(NAME deck.${_short} COMMAND ${CAP_PYTHON} -m unittest -v ${_name}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
+  set_tests_properties(deck.${_short} PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 1200)
+endforeach()
+if(CAPILLARY_COMPILED_IN_LMP)
+  set_tests_properties(deck.compiled_in PROPERTIES ENVIRONMENT
+    "${_env};CAPILLARY_COMPILED_IN_LMP=${CAPILLARY_COMPILED_IN_LMP}")
+endif()
