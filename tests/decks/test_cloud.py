@@ -114,7 +114,7 @@ compute fa all reduce sum v_fabs
 variable px equal mass(all)*vcm(all,x)
 variable py equal mass(all)*vcm(all,y)
 variable pz equal mass(all)*vcm(all,z)
-fix pr all print 200 "CAP s ${nb} $(c_fs[1]:%.17g) $(c_fs[2]:%.17g) $(c_fs[3]:%.17g) $(c_fa:%.17g) $(v_px:%.17g) $(v_py:%.17g) $(v_pz:%.17g) ${nf} ${nr}" screen yes
+fix pr all print 200 "CAP s ${nb} $(c_fs[1]:%.17g) $(c_fs[2]:%.17g) $(c_fs[3]:%.17g) $(c_fa:%.17g) $(v_px:%.17g) $(v_py:%.17g) $(v_pz:%.17g) ${nf} ${nr} $(v_tot:%.17g)" screen yes
 run 4000
 """
         out, _ = run_cloud(body=body)
@@ -128,6 +128,8 @@ run 4000
             for k in range(3):
                 self.assertLess(abs(r[1 + k]), 1e-12 * r[4], "sum of forces")
                 self.assertLess(abs(r[5 + k] - p0[k]), 1e-10 * pscale + 1e-22, "momentum")
+            # liquid conservation: 100 atoms started with 4 V each
+            self.assertRel(r[10], 100 * 4 * V, 1e-13, "total liquid")
 
     def test_serial_equals_mpi(self):
         body = STATS + """
