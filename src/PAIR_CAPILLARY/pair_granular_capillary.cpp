@@ -89,6 +89,7 @@ PairGranularCapillary::PairGranularCapillary(LAMMPS *lmp) : PairGranular(lmp)
   liquid_index = -1;
   liquid_active = 0;
   need_setup = 1;
+  missing = 0;
   map_stamp = -1;
   fix_final = 0;
 
@@ -212,30 +213,45 @@ void PairGranularCapillary::coeff(int narg, char **arg)
     if (path.empty())
       error->all(FLERR, "{}: cannot find liquid file {} (set LAMMPS_POTENTIALS or give "
                  "'file PATH')", cmd, file);
-    int found = 0;
+    int found = 0;    // 1 found, -1 found with a malformed number
+    std::string badword;
     if (comm->me == 0) {
       FILE *fp = fopen(path.c_str(), "r");
       char line[1024];
       while (fp && fgets(line, sizeof(line), fp)) {
         auto words = utils::split_words(utils::trim_comment(line));
         if (words.size() < 4 || words[0] != name) continue;
-        lg = std::stod(words[1]);
-        leta = std::stod(words[2]);
-        lth = std::stod(words[3]);
         found = 1;
+        double *dst[3] = {&lg, &leta, &lth};
+        for (int k = 0; k < 3; k++) {
+          if (!utils::is_double(words[k + 1])) {
+            found = -1;
+            badword = words[k + 1];
+            break;
+          }
+          *dst[k] = std::stod(words[k + 1]);
+        }
         break;
       }
       if (fp) fclose(fp);
     }
     MPI_Bcast(&found, 1, MPI_INT, 0, world);
-    if (!found) error->all(FLERR, "{}: liquid {} not found in {}", cmd, name, path);
+    if (found == 0) error->all(FLERR, "{}: liquid {} not found in {}", cmd, name, path);
+    if (found < 0) {
+      int n = (int) badword.size();
+      MPI_Bcast(&n, 1, MPI_INT, 0, world);
+      badword.resize(n);
+      MPI_Bcast(&badword[0], n, MPI_CHAR, 0, world);
+      error->all(FLERR, "{}: liquid {} in {} has a malformed number '{}'", cmd, name, path,
+                 badword);
+    }
     MPI_Bcast(&lg, 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&leta, 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&lth, 1, MPI_DOUBLE, 0, world);
   };
   auto need = [&](int iarg, int n, const char *kw) {
     if (iarg + n > narg)
-      error->all(FLERR, "{}: keyword {} needs {} value(s)", cmd, kw, n);
+      error->all(FLERR, "{}: keyword {} needs {} value(s)", cmd, kw, n - 1);
   };
   auto num = [&](const char *s) { return utils::numeric(FLERR, s, false, lmp); };
 
@@ -313,12 +329,12 @@ void PairGranularCapillary::coeff(int narg, char **arg)
     }
   }
 
+  if (has_lub && !has_cap)
+    error->all(FLERR, "{}: lubrication acts only through bridges: add 'capillary ...'", cmd);
   if ((has_cap || has_lub) && !has_vol)
     error->all(FLERR, "{}: capillary/lubrication need the bridge volume: add 'volume V_b'", cmd);
   if (has_vol && !has_cap)
     error->all(FLERR, "{}: 'volume' given without 'capillary gamma_s theta'", cmd);
-  if (has_lub && !has_cap)
-    error->all(FLERR, "{}: lubrication acts only through bridges: add 'capillary ...'", cmd);
   if (granular.size() < 3)
     error->all(FLERR, "{}: missing the granular contact model (e.g. hooke kn damp ...)", cmd);
 
@@ -513,11 +529,22 @@ void PairGranularCapillary::setup_liquid()
   const double *liq = atom->dvector[liquid_index];
   const int nlocal = atom->nlocal;
   int wet = 0;
+  tagint bad = MAXTAGINT, badall;
+  double badval = 0.0;
   for (int i = 0; i < nlocal; i++) {
-    if (!std::isfinite(liq[i]) || liq[i] < 0.0)
-      error->one(FLERR, "pair granular/capillary: atom {} has invalid d_liquid {}",
-                 atom->tag[i], liq[i]);
+    if ((!std::isfinite(liq[i]) || liq[i] < 0.0) && atom->tag[i] < bad) {
+      bad = atom->tag[i];
+      badval = liq[i];
+    }
     if (liq[i] > 0.0 || fixb->nbridge[i] > 0) wet = 1;
+  }
+  MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (badall != MAXTAGINT) {
+    // the owner's value, so that every rank prints the same message
+    double v = (bad == badall) ? badval : 0.0, vall;
+    MPI_Allreduce(&v, &vall, 1, MPI_DOUBLE, MPI_SUM, world);
+    error->all(FLERR, "pair granular/capillary: atom {} has invalid d_liquid {} "
+               "(must be finite and >= 0)", badall, vall);
   }
   int anywet;
   MPI_Allreduce(&wet, &anywet, 1, MPI_INT, MPI_MAX, world);
@@ -637,14 +664,16 @@ void PairGranularCapillary::bridge_events()
   const tagint *tag = atom->tag;
 
   std::vector<double> rupt, cand;
+  missing = 0;
   for (int i = 0; i < nlocal; i++) {
     for (int m = 0; m < fixb->nbridge[i]; m++) {
       const tagint jt = fixb->partner[i][m];
-      if (jt < tag[i]) continue;
       const int j = closest_partner(i, jt);
-      if (j < 0)
-        error->one(FLERR, "pair granular/capillary: bridge partner {} of atom {} is not a "
-                   "ghost here; increase the ghost cutoff (comm_modify cutoff)", jt, tag[i]);
+      if (j < 0) {
+        missing = 1;
+        continue;
+      }
+      if (jt < tag[i]) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double gap = sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
       const double v = fixb->volume[i][m];
@@ -695,8 +724,12 @@ void PairGranularCapillary::bridge_events()
 void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vector<double> &cand)
 {
   // one collective per step: how many events are there anywhere?
-  int mine[2] = {(int) rupt.size(), (int) cand.size()}, tot[2];
-  MPI_Allreduce(mine, tot, 2, MPI_INT, MPI_SUM, world);
+  int mine[3] = {(int) rupt.size(), (int) cand.size(), missing}, tot[3];
+  MPI_Allreduce(mine, tot, 3, MPI_INT, MPI_SUM, world);
+  missing = 0;
+  if (tot[2])
+    error->all(FLERR, "pair granular/capillary: a bridge partner is not among the ghost "
+               "atoms of its atom's rank; increase the ghost cutoff (comm_modify cutoff)");
   if (tot[0] == 0 && tot[1] == 0) {
     fixb->update_output();
     return;
@@ -761,6 +794,21 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
     i = owned(e.hi);
     if (i >= 0 && fixb->remove_bridge(i, e.lo, v)) liq[i] += e.share_hi;
   }
+  if (!formed.empty()) {
+    std::map<int, int> add;
+    for (const Event &e : formed) {
+      const int a = owned(e.lo), b = owned(e.hi);
+      if (a >= 0) add[a]++;
+      if (b >= 0) add[b]++;
+    }
+    tagint over = 0, overall;
+    for (const auto &kv : add)
+      if (fixb->nbridge[kv.first] + kv.second > maxbridge) over = MAX(over, atom->tag[kv.first]);
+    MPI_Allreduce(&over, &overall, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+    if (overall)
+      error->all(FLERR, "pair granular/capillary: atom {} would have more than {} bridges; "
+                 "raise 'pair_style granular/capillary maxbridge N'", overall, maxbridge);
+  }
   for (const Event &e : formed) {
     int i = owned(e.lo);
     if (i >= 0) {
@@ -793,15 +841,11 @@ void PairGranularCapillary::bridge_forces()
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const double *radius = atom->radius;
   const int *type = atom->type;
-  const tagint *tag = atom->tag;
 
   for (int i = 0; i < nlocal; i++) {
     for (int m = 0; m < fixb->nbridge[i]; m++) {
       const int j = closest_partner(i, fixb->partner[i][m]);
-      if (j < 0)
-        error->one(FLERR, "pair granular/capillary: bridge partner {} of atom {} is not a "
-                   "ghost here; increase the ghost cutoff (comm_modify cutoff)",
-                   fixb->partner[i][m], tag[i]);
+      if (j < 0) continue;    // impossible: bridge_events() checked every partner
       const int ti = type[i], tj = type[j];
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double r = sqrt(dx * dx + dy * dy + dz * dz);

@@ -67,6 +67,7 @@ class PairGranularCapillary : public PairGranular {
   int liquid_index;
   int liquid_active;    // 1 if any atom is wet or bridged and any pair has liquid terms
   int need_setup;
+  int missing;    // set when a bridge partner is not found among the ghosts
   int fix_final;    // 1 once init_style() has made the bridge store final
 
   class FixCapillaryBridge *fixb;

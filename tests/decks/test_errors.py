@@ -208,15 +208,18 @@ class LiquidFileErrors(ErrorCase):
                    "cannot find liquid file", path)
 
     def test_malformed_value_in_liquid_file(self):
-        # extra case: a non-numeric field in a liquid file must be an ERROR
-        # naming the field, not an uncaught std::stod exception
-        self.check(deck(f"capillary liquid badliq file bad.capillary volume {V}"),
-                   "badliq", extra_files={"bad.capillary": "badliq abc 1e-3 0\n"})
+        # extra case: a malformed field in a liquid file must be an ERROR naming
+        # the field, neither an uncaught std::stod exception ('abc') nor a silent
+        # partial read ('0.0728x' taken as 0.0728)
+        for field in ("abc", "0.0728x"):
+            with self.subTest(field=field):
+                self.check(deck(f"capillary liquid badliq file bad.capillary volume {V}"),
+                           field, extra_files={"bad.capillary": f"badliq {field} 1e-3 0\n"})
 
     def test_nan_in_liquid_file(self):
         # extra case: std::stod reads 'nan', so the range check must catch it
         self.check(deck(f"capillary liquid badliq file bad.capillary volume {V}"),
-                   "surface tension nan", nan=True,
+                   "malformed number 'nan'", nan=True,
                    extra_files={"bad.capillary": "badliq nan 1e-3 0\n"})
 
 
