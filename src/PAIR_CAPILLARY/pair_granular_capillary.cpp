@@ -199,6 +199,11 @@ void PairGranularCapillary::coeff(int narg, char **arg)
   allocate_liquid();
 
   const char *cmd = "pair_coeff granular/capillary";
+  {
+    std::string line;
+    for (int k = 0; k < narg; k++) line += std::string(k ? " " : "") + arg[k];
+    coeff_history.push_back(line);
+  }
   std::vector<char *> granular = {arg[0], arg[1]};
 
   int has_cap = 0, has_lub = 0, has_vol = 0;
@@ -958,6 +963,12 @@ double PairGranularCapillary::single(int i, int j, int itype, int jtype, double 
 
 /* ---------------------------------------------------------------------- */
 
+// PairGranular::read_restart() of 29Sep2021 restores the coefficients but not its
+// history flags nor the global cutoff, so a restarted pair granular loses its
+// tangential history.  Instead of its restart data we store our settings and every
+// pair_coeff command, and replay them on read_restart(): the restarted pair is
+// then set up exactly as the original one was.
+
 void PairGranularCapillary::write_restart_settings(FILE *fp)
 {
   int n = (int) cutoff_arg.size();
@@ -986,48 +997,34 @@ void PairGranularCapillary::read_restart_settings(FILE *fp)
 
 void PairGranularCapillary::write_restart(FILE *fp)
 {
-  PairGranular::write_restart(fp);
-  const int n = atom->ntypes;
-  for (int i = 1; i <= n; i++)
-    for (int j = i; j <= n; j++) {
-      int iv[4] = {cap_set[i][j], cap_on[i][j], lub_on[i][j], contact_hooke[i][j]};
-      double dv[9] = {gamma_s[i][j], theta[i][j], vbridge[i][j], cdecay[i][j], eta[i][j],
-                      delta0[i][j], kn_est[i][j], gn_est[i][j], 0.0};
-      fwrite(iv, sizeof(int), 4, fp);
-      fwrite(dv, sizeof(double), 9, fp);
-    }
+  write_restart_settings(fp);
+  int n = (int) coeff_history.size();
+  fwrite(&n, sizeof(int), 1, fp);
+  for (const std::string &line : coeff_history) {
+    int len = (int) line.size();
+    fwrite(&len, sizeof(int), 1, fp);
+    fwrite(line.data(), 1, len, fp);
+  }
 }
 
 void PairGranularCapillary::read_restart(FILE *fp)
 {
-  PairGranular::read_restart(fp);
-  allocate_liquid();
-  const int n = atom->ntypes;
-  for (int i = 1; i <= n; i++)
-    for (int j = i; j <= n; j++) {
-      int iv[4];
-      double dv[9];
-      if (comm->me == 0) {
-        utils::sfread(FLERR, iv, sizeof(int), 4, fp, nullptr, error);
-        utils::sfread(FLERR, dv, sizeof(double), 9, fp, nullptr, error);
-      }
-      MPI_Bcast(iv, 4, MPI_INT, 0, world);
-      MPI_Bcast(dv, 9, MPI_DOUBLE, 0, world);
-      cap_set[i][j] = iv[0];
-      cap_on[i][j] = iv[1];
-      lub_on[i][j] = iv[2];
-      contact_hooke[i][j] = iv[3];
-      gamma_s[i][j] = dv[0];
-      theta[i][j] = dv[1];
-      vbridge[i][j] = dv[2];
-      cdecay[i][j] = dv[3];
-      eta[i][j] = dv[4];
-      delta0[i][j] = dv[5];
-      kn_est[i][j] = dv[6];
-      gn_est[i][j] = dv[7];
-      kap[i][j] = Capillary::kappa(gamma_s[i][j], theta[i][j]);
-      drupt[i][j] = cap_on[i][j] ? Capillary::rupture_distance(vbridge[i][j], theta[i][j]) : 0.0;
-    }
+  read_restart_settings(fp);
+  int n = 0;
+  if (comm->me == 0) utils::sfread(FLERR, &n, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&n, 1, MPI_INT, 0, world);
+  for (int k = 0; k < n; k++) {
+    int len = 0;
+    if (comm->me == 0) utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
+    MPI_Bcast(&len, 1, MPI_INT, 0, world);
+    std::vector<char> buf(len + 1, '\0');
+    if (comm->me == 0 && len) utils::sfread(FLERR, buf.data(), 1, len, fp, nullptr, error);
+    MPI_Bcast(buf.data(), len + 1, MPI_CHAR, 0, world);
+    std::vector<std::string> words = utils::split_words(buf.data());
+    std::vector<char *> argv;
+    for (std::string &w : words) argv.push_back(&w[0]);
+    coeff((int) argv.size(), argv.data());
+  }
 }
 
 /* ---------------------------------------------------------------------- */

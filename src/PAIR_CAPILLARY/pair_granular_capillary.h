@@ -64,6 +64,7 @@ class PairGranularCapillary : public PairGranular {
 
   int maxbridge;
   std::string cutoff_arg;
+  std::vector<std::string> coeff_history;    // every pair_coeff, replayed on restart
   int liquid_index;
   int liquid_active;    // 1 if any atom is wet or bridged and any pair has liquid terms
   int need_setup;

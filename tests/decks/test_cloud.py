@@ -154,10 +154,8 @@ print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
             self.assertAlmostEqual(d1[i][6], d2[i][6], delta=1e-12 * V)
 
     def test_restart_continues(self):
-        # N steps, restart, M steps against N + M steps in one go.  M is short: after
-        # a restart the neighbour lists are rebuilt in another order, and the dense
-        # granular dynamics amplify that round-off within a few hundred steps.
-        n, m = 300, 20
+        # N steps, restart, N steps against 2N steps in one go
+        n, m = 300, 300
         dump = ("write_dump all custom final.dump id fx fy fz x y z d_liquid "
                 "f_CAPILLARY_BRIDGES modify sort id format float %.17g\n")
         pr = 'print "CAP s ${nb} $(v_vbr:%.17g) ${nf} ${nr} $(v_tot:%.17g)"\n'
