@@ -35,5 +35,7 @@ cmake -S "$work/cmake" -B "$work/build" -D CMAKE_BUILD_TYPE=Release -D BUILD_MPI
   -D BUILD_OMP=on -D PKG_GRANULAR=on -D LAMMPS_EXCEPTIONS=on -D WITH_PNG=off -D WITH_JPEG=off \
   -D WITH_FFMPEG=off > "$work/cmake.log" 2>&1 || { tail -30 "$work/cmake.log" >&2; exit 1; }
 cmake --build "$work/build" -j "$JOBS" > "$work/build.log" 2>&1 || { tail -40 "$work/build.log" >&2; exit 1; }
-"$work/build/lmp" -h | grep -q "granular/capillary" || { echo "style missing in build" >&2; exit 1; }
+# (to a file: 'lmp -h | grep -q' would end lmp with SIGPIPE, failing under pipefail)
+"$work/build/lmp" -h > "$work/help.txt" 2>&1 || true
+grep -q "granular/capillary" "$work/help.txt" || { echo "style missing in build" >&2; exit 1; }
 echo "$work/build/lmp"

@@ -836,6 +836,31 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
 }
 
 /* ----------------------------------------------------------------------
+   magnitudes of the bridge terms between i and j at distance r: fc the
+   capillary attraction, fl the lubrication force (positive = repulsive)
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::bridge_normal_force(int i, int j, double vb, double r, double &fc,
+                                                double &fl) const
+{
+  double **x = atom->x, **v = atom->v;
+  const double *radius = atom->radius;
+  const int ti = atom->type[i], tj = atom->type[j];
+  const double gap = r - radius[i] - radius[j];
+  const double rg = Capillary::geometric_radius(radius[i], radius[j]);
+  // while the bridge exists the law applies (its rupture is judged in bridge_events)
+  const double lambda = Capillary::decay_length(vb, radius[i], radius[j], cdecay[ti][tj]);
+  fc = Capillary::capillary_force(gap, kap[ti][tj], rg, lambda, HUGE_VAL);
+  fl = 0.0;
+  if (lub_on[ti][tj]) {
+    const double vn = -((v[i][0] - v[j][0]) * (x[i][0] - x[j][0]) +
+                        (v[i][1] - v[j][1]) * (x[i][1] - x[j][1]) +
+                        (v[i][2] - v[j][2]) * (x[i][2] - x[j][2])) / r;
+    fl = Capillary::lubrication_force(gap, vn, eta[ti][tj], rg, delta0[ti][tj]);
+  }
+}
+
+/* ----------------------------------------------------------------------
    capillary and lubrication forces of every bridge, applied by each owner
    to its own atom (the pair is evaluated from both sides: no reverse comm)
 ------------------------------------------------------------------------- */
@@ -843,29 +868,17 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
 void PairGranularCapillary::bridge_forces()
 {
   const int nlocal = atom->nlocal;
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  const double *radius = atom->radius;
-  const int *type = atom->type;
+  double **x = atom->x, **f = atom->f;
 
   for (int i = 0; i < nlocal; i++) {
     for (int m = 0; m < fixb->nbridge[i]; m++) {
       const int j = closest_partner(i, fixb->partner[i][m]);
       if (j < 0) continue;    // impossible: bridge_events() checked every partner
-      const int ti = type[i], tj = type[j];
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double r = sqrt(dx * dx + dy * dy + dz * dz);
-      const double gap = r - radius[i] - radius[j];
-      const double vb = fixb->volume[i][m];
-      const double rg = Capillary::geometric_radius(radius[i], radius[j]);
-      // while the bridge exists the law applies (its rupture was judged above)
-      const double lambda = Capillary::decay_length(vb, radius[i], radius[j], cdecay[ti][tj]);
-      double fn = -Capillary::capillary_force(gap, kap[ti][tj], rg, lambda, HUGE_VAL);
-      if (lub_on[ti][tj]) {
-        const double vn = -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy +
-                            (v[i][2] - v[j][2]) * dz) / r;
-        fn += Capillary::lubrication_force(gap, vn, eta[ti][tj], rg, delta0[ti][tj]);
-      }
-      const double fpair = fn / r;
+      double fc, fl;
+      bridge_normal_force(i, j, fixb->volume[i][m], r, fc, fl);
+      const double fpair = (fl - fc) / r;
       const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
       f[i][0] += fx;
       f[i][1] += fy;
@@ -939,21 +952,10 @@ double PairGranularCapillary::single(int i, int j, int itype, int jtype, double 
   if (!fixb || !liquid_active) return 0.0;
   const int m = fixb->find_bridge(i, atom->tag[j]);
   if (m < 0) return 0.0;
-  double **x = atom->x, **v = atom->v;
-  const double *radius = atom->radius;
-  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
   const double r = sqrt(rsq);
-  const double gap = r - radius[i] - radius[j];
   const double vb = fixb->volume[i][m];
-  const double rg = Capillary::geometric_radius(radius[i], radius[j]);
-  const double lambda = Capillary::decay_length(vb, radius[i], radius[j], cdecay[itype][jtype]);
-  const double fc = Capillary::capillary_force(gap, kap[itype][jtype], rg, lambda, HUGE_VAL);
-  double fl = 0.0;
-  if (lub_on[itype][jtype]) {
-    const double vn =
-        -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy + (v[i][2] - v[j][2]) * dz) / r;
-    fl = Capillary::lubrication_force(gap, vn, eta[itype][jtype], rg, delta0[itype][jtype]);
-  }
+  double fc, fl;
+  bridge_normal_force(i, j, vb, r, fc, fl);
   fforce += (fl - fc) / r;
   svector[12] = -fc;
   svector[13] = fl;

@@ -84,6 +84,7 @@ class PairGranularCapillary : public PairGranular {
   void bridge_events();
   void resolve_events(std::vector<double> &ruptures, std::vector<double> &candidates);
   void bridge_forces();
+  void bridge_normal_force(int i, int j, double vb, double r, double &fc, double &fl) const;
   void stability_warning();
   int parse_liquid_args(int narg, char **arg, int iarg, std::vector<char *> &granular);
 };
