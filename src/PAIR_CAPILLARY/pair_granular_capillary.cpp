@@ -89,7 +89,6 @@ PairGranularCapillary::PairGranularCapillary(LAMMPS *lmp) : PairGranular(lmp)
   liquid_index = -1;
   liquid_active = 0;
   need_setup = 1;
-  missing = 0;
   map_stamp = -1;
   fix_final = 0;
 
@@ -669,7 +668,7 @@ void PairGranularCapillary::bridge_events()
   const tagint *tag = atom->tag;
 
   std::vector<double> rupt, cand;
-  missing = 0;
+  int missing = 0;
   for (int i = 0; i < nlocal; i++) {
     for (int m = 0; m < fixb->nbridge[i]; m++) {
       const tagint jt = fixb->partner[i][m];
@@ -716,7 +715,7 @@ void PairGranularCapillary::bridge_events()
         push_event(cand, tag[j], tag[i], v, sj, si, liq[j], liq[i]);
     }
   }
-  resolve_events(rupt, cand);
+  resolve_events(rupt, cand, missing);
 }
 
 /* ----------------------------------------------------------------------
@@ -726,12 +725,12 @@ void PairGranularCapillary::bridge_events()
    liquid (after this step's ruptures): a pair forms if both can pay.
 ------------------------------------------------------------------------- */
 
-void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vector<double> &cand)
+void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vector<double> &cand,
+                                           int missing)
 {
   // one collective per step: how many events are there anywhere?
   int mine[3] = {(int) rupt.size(), (int) cand.size(), missing}, tot[3];
   MPI_Allreduce(mine, tot, 3, MPI_INT, MPI_SUM, world);
-  missing = 0;
   if (tot[2])
     error->all(FLERR, "pair granular/capillary: a bridge partner is not among the ghost "
                "atoms of its atom's rank; increase the ghost cutoff (comm_modify cutoff)");
@@ -799,35 +798,31 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
     i = owned(e.hi);
     if (i >= 0 && fixb->remove_bridge(i, e.lo, v)) liq[i] += e.share_hi;
   }
-  if (!formed.empty()) {
-    std::map<int, int> add;
-    for (const Event &e : formed) {
-      const int a = owned(e.lo), b = owned(e.hi);
-      if (a >= 0) add[a]++;
-      if (b >= 0) add[b]++;
-    }
-    tagint over = 0, overall;
-    for (const auto &kv : add)
-      if (fixb->nbridge[kv.first] + kv.second > maxbridge) over = MAX(over, atom->tag[kv.first]);
-    MPI_Allreduce(&over, &overall, 1, MPI_LMP_TAGINT, MPI_MAX, world);
-    if (overall)
-      error->all(FLERR, "pair granular/capillary: atom {} would have more than {} bridges; "
-                 "raise 'pair_style granular/capillary maxbridge N'", overall, maxbridge);
+  // owned atoms of each new bridge, looked up once; check capacity on all ranks
+  // before anything is applied, so an overflow stops every rank cleanly
+  std::vector<std::pair<int, int>> own(formed.size());
+  std::map<int, int> add;
+  for (size_t k = 0; k < formed.size(); k++) {
+    own[k] = {owned(formed[k].lo), owned(formed[k].hi)};
+    if (own[k].first >= 0) add[own[k].first]++;
+    if (own[k].second >= 0) add[own[k].second]++;
   }
-  for (const Event &e : formed) {
-    int i = owned(e.lo);
-    if (i >= 0) {
-      if (!fixb->add_bridge(i, e.hi, e.v))
-        error->one(FLERR, "pair granular/capillary: atom {} has more than {} bridges; "
-                   "raise pair_style ... maxbridge", e.lo, maxbridge);
-      liq[i] -= e.share_lo;
+  tagint over = 0, overall;
+  for (const auto &kv : add)
+    if (fixb->nbridge[kv.first] + kv.second > maxbridge) over = MAX(over, atom->tag[kv.first]);
+  MPI_Allreduce(&over, &overall, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  if (overall)
+    error->all(FLERR, "pair granular/capillary: atom {} would have more than {} bridges; "
+               "raise 'pair_style granular/capillary maxbridge N'", overall, maxbridge);
+  for (size_t k = 0; k < formed.size(); k++) {
+    const Event &e = formed[k];
+    if (own[k].first >= 0) {
+      fixb->add_bridge(own[k].first, e.hi, e.v);
+      liq[own[k].first] -= e.share_lo;
     }
-    i = owned(e.hi);
-    if (i >= 0) {
-      if (!fixb->add_bridge(i, e.lo, e.v))
-        error->one(FLERR, "pair granular/capillary: atom {} has more than {} bridges; "
-                   "raise pair_style ... maxbridge", e.hi, maxbridge);
-      liq[i] -= e.share_hi;
+    if (own[k].second >= 0) {
+      fixb->add_bridge(own[k].second, e.lo, e.v);
+      liq[own[k].second] -= e.share_hi;
     }
   }
   fixb->nruptured += (bigint) rev.size();

@@ -68,7 +68,6 @@ class PairGranularCapillary : public PairGranular {
   int liquid_index;
   int liquid_active;    // 1 if any atom is wet or bridged and any pair has liquid terms
   int need_setup;
-  int missing;    // set when a bridge partner is not found among the ghosts
   int fix_final;    // 1 once init_style() has made the bridge store final
 
   class FixCapillaryBridge *fixb;
@@ -82,11 +81,11 @@ class PairGranularCapillary : public PairGranular {
   void setup_liquid();
   void initial_bridges();
   void bridge_events();
-  void resolve_events(std::vector<double> &ruptures, std::vector<double> &candidates);
+  void resolve_events(std::vector<double> &ruptures, std::vector<double> &candidates,
+                      int missing = 0);
   void bridge_forces();
   void bridge_normal_force(int i, int j, double vb, double r, double &fc, double &fl) const;
   void stability_warning();
-  int parse_liquid_args(int narg, char **arg, int iarg, std::vector<char *> &granular);
 };
 
 }    // namespace LAMMPS_NS
