@@ -2,9 +2,13 @@
 #
 #   cmake -S . -B build [-DLAMMPS_SOURCE_DIR=/path/to/lammps] && cmake --build build
 #
-# Without LAMMPS_SOURCE_DIR the reference LAMMPS (29Sep2021 update 2, Debian 12's
-# source package) is fetched and built once by tools/setup-lammps.sh and cached
-# outside this tree (~/.cache/capillary, or $CAPILLARY_CACHE).
+# Without LAMMPS_SOURCE_DIR, LAMMPS 4 Jul 2026 (Debian unstable's source package;
+# -D CAPILLARY_LAMMPS_VERSION=2025|2021 for the others) is fetched and built once by
+# tools/setup-lammps.sh and cached outside this tree (~/.cache/capillary, or
+# $CAPILLARY_CACHE).
+#
+#   cmake --install build --prefix DIR   installs DIR/lib/lammps/plugins/capillaryplugin.so
+#   and DIR/share/lammps/potentials/liquids.capillary (see doc/versions.md)
 cmake_minimum_required(VERSION 3.16)
 project(capillary VERSION 0.1.0 LANGUAGES CXX)
 
@@ -14,24 +18,29 @@ endif()
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_CXX_STANDARD 11)
+# LAMMPS requires C++17 since 2023 (lmptype.h); older trees build with it too
+set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 # ---- the LAMMPS tree -------------------------------------------------------
 set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS source tree (top level or its src/)")
 set(LAMMPS_BINARY "" CACHE FILEPATH "lmp executable of that tree, for the tests")
+set(CAPILLARY_LAMMPS_VERSION "2026" CACHE STRING
+    "LAMMPS fetched when LAMMPS_SOURCE_DIR is not given: 2026, 2025 or 2021")
 if(NOT LAMMPS_SOURCE_DIR)
   if(DEFINED ENV{CAPILLARY_CACHE})
     set(_cache "$ENV{CAPILLARY_CACHE}")
   else()
     set(_cache "$ENV{HOME}/.cache/capillary")
   endif()
-  message(STATUS "No LAMMPS_SOURCE_DIR: using the reference LAMMPS (tools/setup-lammps.sh)")
-  execute_process(COMMAND bash ${CMAKE_SOURCE_DIR}/tools/setup-lammps.sh RESULT_VARIABLE _rc)
+  message(STATUS "No LAMMPS_SOURCE_DIR: using LAMMPS ${CAPILLARY_LAMMPS_VERSION} "
+                 "from Debian's source package (tools/setup-lammps.sh)")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env LAMMPS_VERSION=${CAPILLARY_LAMMPS_VERSION}
+                  bash ${CMAKE_SOURCE_DIR}/tools/setup-lammps.sh RESULT_VARIABLE _rc)
   if(NOT _rc EQUAL 0)
     message(FATAL_ERROR "tools/setup-lammps.sh failed")
   endif()
-  file(STRINGS "${_cache}/lammps.env" _env)
+  file(STRINGS "${_cache}/lammps-${CAPILLARY_LAMMPS_VERSION}.env" _env)
   foreach(_line ${_env})
     if(_line MATCHES "^LAMMPS_SOURCE_DIR=(.*)$")
       set(LAMMPS_SOURCE_DIR "${CMAKE_MATCH_1}" CACHE PATH "" FORCE)
@@ -71,13 +80,17 @@ add_library(capillaryplugin MODULE ${CAPILLARY_SOURCES})
 target_include_directories(capillaryplugin PRIVATE ${CMAKE_SOURCE_DIR}/src/PAIR_CAPILLARY
                            ${LAMMPS_HEADER_DIR}/GRANULAR)
 target_link_libraries(capillaryplugin PRIVATE lammps)
-# later LAMMPS renamed Comm::forward_comm_fix() to forward_comm(Fix *)
-file(READ "${LAMMPS_HEADER_DIR}/comm.h" _comm_h)
-if(NOT _comm_h MATCHES "forward_comm_fix")
-  target_compile_definitions(capillaryplugin PRIVATE CAPILLARY_NEW_COMM_API)
-endif()
+# differences between LAMMPS versions are detected in the code itself
+# (src/PAIR_CAPILLARY/capillary_lammps_compat.h), so that the compiled-in build
+# needs no definitions from here
 set_target_properties(capillaryplugin PROPERTIES PREFIX "" LINK_FLAGS "-rdynamic")
 target_compile_options(capillaryplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# ---- install, as LAMMPS's own plugins are: LAMMPS_PLUGIN_PATH=<prefix>/lib/lammps/plugins
+# makes LAMMPS (since 2022) load it at start-up; LAMMPS_POTENTIALS=<prefix>/share/lammps/potentials
+# finds the liquids file
+install(TARGETS capillaryplugin LIBRARY DESTINATION lib/lammps/plugins)
+install(FILES ${CMAKE_SOURCE_DIR}/potentials/liquids.capillary DESTINATION share/lammps/potentials)
 
 # ---- pure-physics tools (no LAMMPS) -------------------------------------------
 add_executable(capillary_law_values tools/capillary_law_values.cpp)

@@ -1,9 +1,11 @@
 # Shared by the benchmark scripts (sourced, not run): the cached LAMMPS, and the
 # median and ratio of loop times.
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-CACHE=${CAPILLARY_CACHE:-${HOME:-/root}/.cache/capillary}
 # shellcheck disable=SC1091
-. "$CACHE/lammps.env"
+. "$here/tools/lammps-env.sh"
+# shellcheck disable=SC1090
+. "$LAMMPS_ENV"
+plugin=$PLUGIN_BUILD/capillaryplugin.so
 export OMP_NUM_THREADS=1
 
 median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }

@@ -11,7 +11,7 @@ declare -A t
 for r in $(seq "$reps"); do
   for s in granular capillary gran_hooke; do
     (cd "$tmp" && OMP_NUM_THREADS=1 "$LMP" -in "$here/bench/in.dry" -var style $s -var steps "$steps" \
-       -var edge "$edge" -var plugin "$here/build/capillaryplugin.so" -log none -screen $s.$r.out >/dev/null)
+       -var edge "$edge" -var plugin "$plugin" -log none -screen $s.$r.out >/dev/null)
     t[$s]="${t[$s]:-} $(grep 'Loop time' "$tmp/$s.$r.out" | awk '{print $4}')"
   done
 done

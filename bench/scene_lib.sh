@@ -6,7 +6,6 @@
 BENCH_DIR=${BENCH_DIR:-$here/bench/out}
 SIZE=${SIZE:-reduced}
 scene_dir=$here/examples/agglomerate-shear
-plugin=$here/build/capillaryplugin.so
 
 lmp_np() {  # lmp_np NP args...
   local np=$1; shift

@@ -8,7 +8,8 @@
 #   OUT=out (results directory, relative to examples/agglomerate-shear)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-CACHE=${CAPILLARY_CACHE:-${HOME:-/root}/.cache/capillary}
+# shellcheck disable=SC1091
+. "$here/tools/lammps-env.sh"
 SIZE=${SIZE:-reduced}
 EXTRA=${EXTRA:-}
 OUT=${OUT:-out}
@@ -18,22 +19,22 @@ export OMP_NUM_THREADS=1
 echo "== [1/7] LAMMPS and the plugin"
 bash "$here/tools/build.sh"
 # shellcheck disable=SC1091
-. "$CACHE/lammps.env"
+. "$LAMMPS_ENV"
 run_lmp() {  # run_lmp NP deck logfile
   local np=$1 deck=$2 log=$3
   if [ "$np" -gt 1 ] && command -v mpirun > /dev/null; then
     mpirun --allow-run-as-root --oversubscribe -np "$np" "$LMP" -in "$deck" -log "$log" \
-      -var plugin "$here/build/capillaryplugin.so" -var size "$SIZE" -var out "$OUT" $EXTRA
+      -var plugin "$PLUGIN_BUILD/capillaryplugin.so" -var size "$SIZE" -var out "$OUT" $EXTRA
   else
     "$LMP" -in "$deck" -log "$log" \
-      -var plugin "$here/build/capillaryplugin.so" -var size "$SIZE" -var out "$OUT" $EXTRA
+      -var plugin "$PLUGIN_BUILD/capillaryplugin.so" -var size "$SIZE" -var out "$OUT" $EXTRA
   fi
 }
 
 two="$here/examples/two-particle/out"
 mkdir -p "$two"
 echo "== [2/7] two particles pulled apart through a water bridge (force law check)"
-(cd "$two" && "$LMP" -in ../in.bridge -var plugin "$here/build/capillaryplugin.so" \
+(cd "$two" && "$LMP" -in ../in.bridge -var plugin "$PLUGIN_BUILD/capillaryplugin.so" \
    -var liquids "$here/potentials/liquids.capillary" \
    -log log.lammps > screen.txt && /usr/bin/python3 ../plot_bridge.py bridge.dat bridge.png) \
    || { tail -20 "$two/screen.txt"; exit 1; }

@@ -6,11 +6,12 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 dir=$1; line=$2; NP=${NP:-1}
-CACHE=${CAPILLARY_CACHE:-${HOME:-/root}/.cache/capillary}
 # shellcheck disable=SC1091
-[ -f "$CACHE/lammps.env" ] && . "$CACHE/lammps.env"
+. "$here/tools/lammps-env.sh"
+# shellcheck disable=SC1090
+if [ -f "$LAMMPS_ENV" ]; then . "$LAMMPS_ENV"; fi
 LMP=${CAPILLARY_LMP:-${LMP:-lmp}}
-PLUGIN=${CAPILLARY_PLUGIN:-$here/build/capillaryplugin.so}
+PLUGIN=${CAPILLARY_PLUGIN:-$PLUGIN_BUILD/capillaryplugin.so}
 spec=$(grep -v '^#' "$dir/points.txt" | sed -n "${line}p")
 [ -n "$spec" ] || { echo "run-point: no line $line in $dir/points.txt" >&2; exit 1; }
 name=${spec%% *}; vars=${spec#* }

@@ -199,9 +199,10 @@ def main(argv=None):
     ap.add_argument("--reuse", action="store_true", help="keep results of OUT/results.json, run the rest")
     a = ap.parse_args(argv)
     env_file = os.path.join(os.environ.get("CAPILLARY_CACHE", os.path.expanduser("~/.cache/capillary")),
-                            "lammps.env")
+                            "lammps-%s.env" % os.environ.get("LAMMPS_VERSION", "2026"))
     lmp = next(l.split("=", 1)[1].strip() for l in open(env_file) if l.startswith("LMP="))
-    plugin = os.path.join(ROOT, "build", "capillaryplugin.so")
+    v = os.environ.get("LAMMPS_VERSION", "2026")
+    plugin = os.path.join(ROOT, "build" if v == "2026" else "build-" + v, "capillaryplugin.so")
     if not os.path.exists(a.bed):
         sys.exit(f"no prepared agglomerate {a.bed}: run bench/agglomerate_cost.sh once (or the demo)")
     os.makedirs(a.out, exist_ok=True)

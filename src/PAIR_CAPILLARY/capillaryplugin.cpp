@@ -7,6 +7,7 @@
 #include "version.h"
 
 #include "compute_agglomerate_contacts.h"
+#include "compute_capillary_bridges.h"
 #include "fix_agglomerate.h"
 #include "fix_capillary_bridge.h"
 #include "pair_granular_capillary.h"
@@ -31,6 +32,11 @@ static Fix *fix_agglomerate_creator(LAMMPS *lmp, int argc, char **argv)
 static Compute *compute_agglomerate_contacts_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeAgglomerateContacts(lmp, argc, argv);
+}
+
+static Compute *compute_capillary_bridges_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeCapillaryBridges(lmp, argc, argv);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -63,5 +69,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "agglomerate/contacts";
   plugin.info = "forces at contacts between dry particles and the agglomerate (CAPILLARY)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_agglomerate_contacts_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "capillary/bridges";
+  plugin.info = "one row per liquid bridge: IDs, gap, volume, forces (CAPILLARY)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_capillary_bridges_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -6,6 +6,7 @@
 #include "fix_agglomerate.h"
 
 #include "agglomerate_geometry.h"
+#include "capillary_lammps_compat.h"
 #include "fix_capillary_bridge.h"
 #include "pair_granular_capillary.h"
 
@@ -309,7 +310,7 @@ void FixAgglomerate::analyse()
         if (seen[v]) continue;
         double dx[3];
         for (int d = 0; d < 3; d++) dx[d] = node(v)[1 + d] - node(u)[1 + d];
-        domain->minimum_image(dx);
+        CapillaryCompat::minimum_image(domain, dx);
         for (int d = 0; d < 3; d++) pos[3 * v + d] = pos[3 * u + d] + dx[d];
         seen[v] = 1;
         todo.push(v);

@@ -5,6 +5,7 @@
 
 #include "pair_granular_capillary.h"
 
+#include "capillary_lammps_compat.h"
 #include "capillary_law.h"
 #include "capillary_models.h"
 #include "fix_capillary_bridge.h"
@@ -31,13 +32,6 @@ using namespace LAMMPS_NS;
 
 static const char FIXID[] = "CAPILLARY_BRIDGES";
 static const int DEFAULT_MAXBRIDGE = 24;
-
-// Comm API of 29Sep2021; later LAMMPS versions renamed it (CMake detects which).
-#ifdef CAPILLARY_NEW_COMM_API
-#define CAP_FORWARD_COMM_FIX(f) comm->forward_comm(f)
-#else
-#define CAP_FORWARD_COMM_FIX(f) comm->forward_comm_fix(f)
-#endif
 
 namespace {
 // one bridge event, ordered by the pair of IDs, so every rank processes the
@@ -78,14 +72,15 @@ bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 
 PairGranularCapillary::PairGranularCapillary(LAMMPS *lmp) : PairGranular(lmp)
 {
-  // three more single() outputs: capillary force, lubrication force, bridge volume
+  // three more single() outputs: capillary force, lubrication force, bridge volume,
+  // after those of pair granular (their number is final only in init_style())
+  sv_base = single_extra;
+  single_extra = sv_base + 3;
   delete[] svector;
-  single_extra = 15;
   svector = new double[single_extra];
 
-  cap_set = cap_on = lub_on = contact_hooke = cap_model = yl_table = nullptr;
+  cap_set = cap_on = lub_on = cap_model = yl_table = nullptr;
   gamma_s = theta = vbridge = cdecay = kap = drupt = eta = delta0 = nullptr;
-  kn_est = gn_est = nullptr;
   maxbridge = DEFAULT_MAXBRIDGE;
   liquid_index = -1;
   liquid_active = 0;
@@ -110,7 +105,6 @@ PairGranularCapillary::~PairGranularCapillary()
   memory->destroy(lub_on);
   memory->destroy(cap_model);
   memory->destroy(yl_table);
-  memory->destroy(contact_hooke);
   memory->destroy(gamma_s);
   memory->destroy(theta);
   memory->destroy(vbridge);
@@ -119,8 +113,6 @@ PairGranularCapillary::~PairGranularCapillary()
   memory->destroy(drupt);
   memory->destroy(eta);
   memory->destroy(delta0);
-  memory->destroy(kn_est);
-  memory->destroy(gn_est);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -134,7 +126,6 @@ void PairGranularCapillary::allocate_liquid()
   memory->create(lub_on, n, n, "pair:lub_on");
   memory->create(cap_model, n, n, "pair:cap_model");
   memory->create(yl_table, n, n, "pair:yl_table");
-  memory->create(contact_hooke, n, n, "pair:contact_hooke");
   memory->create(gamma_s, n, n, "pair:gamma_s");
   memory->create(theta, n, n, "pair:theta");
   memory->create(vbridge, n, n, "pair:vbridge");
@@ -143,15 +134,13 @@ void PairGranularCapillary::allocate_liquid()
   memory->create(drupt, n, n, "pair:drupt");
   memory->create(eta, n, n, "pair:eta");
   memory->create(delta0, n, n, "pair:delta0");
-  memory->create(kn_est, n, n, "pair:kn_est");
-  memory->create(gn_est, n, n, "pair:gn_est");
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) {
-      cap_set[i][j] = cap_on[i][j] = lub_on[i][j] = contact_hooke[i][j] = 0;
+      cap_set[i][j] = cap_on[i][j] = lub_on[i][j] = 0;
       cap_model[i][j] = MODEL_RICHEFEU;
       yl_table[i][j] = -1;
       gamma_s[i][j] = theta[i][j] = vbridge[i][j] = kap[i][j] = drupt[i][j] = 0.0;
-      eta[i][j] = delta0[i][j] = kn_est[i][j] = gn_est[i][j] = 0.0;
+      eta[i][j] = delta0[i][j] = 0.0;
       cdecay[i][j] = 0.9;
     }
 }
@@ -214,8 +203,6 @@ void PairGranularCapillary::coeff(int narg, char **arg)
 
   int has_cap = 0, has_lub = 0, has_vol = 0, has_model = 0, model = MODEL_RICHEFEU;
   double g = 0.0, th_deg = 0.0, vb = 0.0, c = 0.9, visc = 0.0, d0 = 0.0;
-  int kn_known = 0;
-  double kn = 0.0, gn = 0.0;
 
   // liquid database lookup: name -> (gamma, eta, theta_deg)
   auto lookup_liquid = [&](const std::string &name, const std::string &file, double &lg,
@@ -264,7 +251,15 @@ void PairGranularCapillary::coeff(int narg, char **arg)
     if (iarg + n > narg)
       error->all(FLERR, "{}: keyword {} needs {} value(s)", cmd, kw, n - 1);
   };
-  auto num = [&](const char *s) { return utils::numeric(FLERR, s, false, lmp); };
+  // a number that must be finite: inf, nan and overflow (1e400) get the same ERROR on
+  // every LAMMPS version (utils::numeric accepts some of them in 2021, not later)
+  auto num = [&](const char *s, const char *what) {
+    char *end = nullptr;
+    const double v = strtod(s, &end);
+    if (end != s && *end == '\0' && !std::isfinite(v))
+      error->all(FLERR, "{}: {} {} must be finite", cmd, what, s);
+    return utils::numeric(FLERR, s, false, lmp);
+  };
 
   int iarg = 2;
   while (iarg < narg) {
@@ -282,8 +277,8 @@ void PairGranularCapillary::coeff(int narg, char **arg)
         lookup_liquid(arg[iarg + 2], file, g, le, th_deg);
         iarg += n;
       } else {
-        g = num(arg[iarg + 1]);
-        th_deg = num(arg[iarg + 2]);
+        g = num(arg[iarg + 1], "surface tension");
+        th_deg = num(arg[iarg + 2], "contact angle");
         iarg += 3;
       }
       if (!finite_nonneg(g))
@@ -305,14 +300,14 @@ void PairGranularCapillary::coeff(int narg, char **arg)
       iarg += 2;
     } else if (kw == "volume") {
       need(iarg, 2, "volume");
-      vb = num(arg[iarg + 1]);
+      vb = num(arg[iarg + 1], "bridge volume");
       if (!std::isfinite(vb) || vb <= 0.0)
         error->all(FLERR, "{}: bridge volume {} must be finite and > 0", cmd, arg[iarg + 1]);
       has_vol = 1;
       iarg += 2;
     } else if (kw == "decay") {
       need(iarg, 2, "decay");
-      c = num(arg[iarg + 1]);
+      c = num(arg[iarg + 1], "decay prefactor");
       if (!std::isfinite(c) || c <= 0.0)
         error->all(FLERR, "{}: decay prefactor {} must be finite and > 0", cmd, arg[iarg + 1]);
       iarg += 2;
@@ -328,11 +323,11 @@ void PairGranularCapillary::coeff(int narg, char **arg)
         }
         double lg, lth;
         lookup_liquid(arg[iarg + 2], file, lg, visc, lth);
-        d0 = num(arg[iarg + 3]);
+        d0 = num(arg[iarg + 3], "asperity length delta0");
         iarg += n;
       } else {
-        visc = num(arg[iarg + 1]);
-        d0 = num(arg[iarg + 2]);
+        visc = num(arg[iarg + 1], "viscosity");
+        d0 = num(arg[iarg + 2], "asperity length delta0");
         iarg += 3;
       }
       if (!finite_nonneg(visc))
@@ -341,12 +336,6 @@ void PairGranularCapillary::coeff(int narg, char **arg)
         error->all(FLERR, "{}: asperity length delta0 {} must be finite and > 0", cmd, d0);
       has_lub = 1;
     } else {
-      // granular part: remember the normal stiffness of hooke for the stability warning
-      if (iarg == 2 && (kw == "hooke") && iarg + 2 < narg) {
-        kn = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        gn = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        kn_known = 1;
-      }
       granular.push_back(arg[iarg]);
       iarg++;
     }
@@ -383,9 +372,6 @@ void PairGranularCapillary::coeff(int narg, char **arg)
       delta0[i][j] = d0;
       kap[i][j] = Capillary::kappa(g, th);
       drupt[i][j] = has_cap ? Capillary::rupture_distance(vb, th) : 0.0;
-      contact_hooke[i][j] = kn_known;
-      kn_est[i][j] = kn;
-      gn_est[i][j] = gn;
     }
 }
 
@@ -393,14 +379,21 @@ void PairGranularCapillary::coeff(int narg, char **arg)
 
 void PairGranularCapillary::init_style()
 {
-  if (!atom->sphere_flag || !atom->radius_flag || !atom->rmass_flag)
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
     error->all(FLERR, "pair_style granular/capillary requires atom_style sphere "
                "(per-atom radius and rmass)");
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "pair_style granular/capillary requires ghost velocities: "
                "add 'comm_modify vel yes'");
 
+  // pair granular may size its own single() outputs here (sub-model extras since
+  // 2023): ours follow them
+  single_extra = sv_base;
   PairGranular::init_style();
+  sv_base = single_extra;
+  single_extra = sv_base + 3;
+  delete[] svector;
+  svector = new double[single_extra];
 
   int any = 0;
   for (int i = 1; i <= atom->ntypes; i++)
@@ -448,6 +441,15 @@ void PairGranularCapillary::init_style()
   map_stamp = -1;
 
   build_yl_tables();
+}
+
+/* ----------------------------------------------------------------------
+   start of a run, after every type pair (mixed ones too) is initialised
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::setup()
+{
+  PairGranular::setup();
   stability_warning();
 }
 
@@ -478,7 +480,6 @@ double PairGranularCapillary::init_one(int i, int j)
     delta0[i][j] = s ? delta0[s][s] : 0.0;
     kap[i][j] = s ? kap[s][s] : 0.0;
     drupt[i][j] = s ? drupt[s][s] : 0.0;
-    contact_hooke[i][j] = 0;
   }
   cap_on[j][i] = cap_on[i][j];
   lub_on[j][i] = lub_on[i][j];
@@ -491,9 +492,6 @@ double PairGranularCapillary::init_one(int i, int j)
   delta0[j][i] = delta0[i][j];
   kap[j][i] = kap[i][j];
   drupt[j][i] = drupt[i][j];
-  contact_hooke[j][i] = contact_hooke[i][j];
-  kn_est[j][i] = kn_est[i][j];
-  gn_est[j][i] = gn_est[i][j];
 
   return cutoff;
 }
@@ -581,25 +579,31 @@ void PairGranularCapillary::build_yl_tables()
 
 void PairGranularCapillary::stability_warning()
 {
-  double mmin = HUGE_VAL, rmin = HUGE_VAL, rmax = 0.0;
+  double mmin = HUGE_VAL, rmax = 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
     mmin = MIN(mmin, atom->rmass[i]);
-    rmin = MIN(rmin, atom->radius[i]);
     rmax = MAX(rmax, atom->radius[i]);
   }
-  double one[2] = {mmin, rmin}, all[2];
-  MPI_Allreduce(one, all, 2, MPI_DOUBLE, MPI_MIN, world);
-  MPI_Allreduce(&rmax, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
-  if (!std::isfinite(all[0]) || all[0] <= 0.0) return;
-  const double meff = 0.5 * all[0];
+  MPI_Allreduce(MPI_IN_PLACE, &mmin, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(MPI_IN_PLACE, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (!std::isfinite(mmin) || mmin <= 0.0) return;
+  const double meff = 0.5 * mmin;
   double dtc = HUGE_VAL, dtl = HUGE_VAL;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
-      if (contact_hooke[i][j])
-        dtc = MIN(dtc, Capillary::critical_step_contact(kn_est[i][j], gn_est[i][j], meff));
+      // the contact model as LAMMPS parsed it (hooke with velocity-type damping:
+      // a linear spring-dashpot with a constant coefficient)
+      const CapillaryCompat::Contact c = CapillaryCompat::granular_contact(this, i, j);
+      if (c.hooke) {
+        double gamma = -1.0;
+        if (c.damping == "velocity") gamma = c.damp;
+        else if (c.damping == "mass_velocity") gamma = c.damp * meff;
+        else if (c.damping == "none") gamma = 0.0;
+        if (gamma >= 0.0) dtc = MIN(dtc, Capillary::critical_step_contact(c.kn, gamma, meff));
+      }
       if (lub_on[i][j]) {
-        const double c = Capillary::lubrication_coeff(0.0, eta[i][j], rmax, delta0[i][j]);
-        dtl = MIN(dtl, Capillary::critical_step_dashpot(c, meff));
+        const double cl = Capillary::lubrication_coeff(0.0, eta[i][j], rmax, delta0[i][j]);
+        dtl = MIN(dtl, Capillary::critical_step_dashpot(cl, meff));
       }
     }
   if (comm->me == 0) {
@@ -674,7 +678,7 @@ void PairGranularCapillary::setup_liquid()
 
 void PairGranularCapillary::refresh_partner_map()
 {
-  CAP_FORWARD_COMM_FIX(fixb);
+  CapillaryCompat::forward_comm(comm, fixb);
   const bigint stamp = neighbor->lastcall;
   if (stamp == map_stamp) return;
   map_stamp = stamp;
@@ -1023,6 +1027,24 @@ void PairGranularCapillary::bridge_forces()
 }
 
 /* ----------------------------------------------------------------------
+   one bridge's state for output (compute capillary/bridges): the same
+   partner lookup and force helper as the force loop
+------------------------------------------------------------------------- */
+
+int PairGranularCapillary::bridge_state(int i, int m, double &gap, double &fc, double &fl)
+{
+  const int j = closest_partner(i, fixb->partner[i][m]);
+  gap = fc = fl = 0.0;
+  if (j < 0) return -1;
+  double **x = atom->x;
+  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+  const double r = sqrt(dx * dx + dy * dy + dz * dz);
+  gap = r - atom->radius[i] - atom->radius[j];
+  bridge_normal_force(i, j, fixb->volume[i][m], r, fc, fl);
+  return j;
+}
+
+/* ----------------------------------------------------------------------
    drainage (fix agglomerate): the atoms lose their bridges and free liquid
    for good; partners keep nothing of those bridges either
 ------------------------------------------------------------------------- */
@@ -1078,14 +1100,16 @@ int PairGranularCapillary::has_capillary() const
 
 /* ----------------------------------------------------------------------
    single(): contact force of pair granular plus the bridge terms, if a
-   bridge links i and j; svector[12..14] = capillary, lubrication, volume
+   bridge links i and j; svector[sv_base + 0..2] = capillary, lubrication,
+   volume (sv_base = 12 with the contact models of pair granular that have no
+   extra outputs: pair/local p13 p14 p15)
 ------------------------------------------------------------------------- */
 
 double PairGranularCapillary::single(int i, int j, int itype, int jtype, double rsq,
                                      double factor_coul, double factor_lj, double &fforce)
 {
   PairGranular::single(i, j, itype, jtype, rsq, factor_coul, factor_lj, fforce);
-  svector[12] = svector[13] = svector[14] = 0.0;
+  svector[sv_base] = svector[sv_base + 1] = svector[sv_base + 2] = 0.0;
   if (!fixb || !liquid_active) return 0.0;
   const int m = fixb->find_bridge(i, atom->tag[j]);
   if (m < 0) return 0.0;
@@ -1094,9 +1118,9 @@ double PairGranularCapillary::single(int i, int j, int itype, int jtype, double 
   double fc, fl;
   bridge_normal_force(i, j, vb, r, fc, fl);
   fforce += (fl - fc) / r;
-  svector[12] = -fc;
-  svector[13] = fl;
-  svector[14] = vb;
+  svector[sv_base] = -fc;
+  svector[sv_base + 1] = fl;
+  svector[sv_base + 2] = vb;
   return 0.0;
 }
 

@@ -36,6 +36,7 @@ class PairGranularCapillary : public PairGranular {
   void settings(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
+  void setup() override;
   double init_one(int, int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
@@ -55,6 +56,11 @@ class PairGranularCapillary : public PairGranular {
   double drain_atoms(const std::vector<tagint> &tags);
   // 1 if some type pair has the capillary force (after init: mixed pairs included)
   int has_capillary() const;
+  // bridge m of local atom i: its partner's closest image j (-1 if not present),
+  // the gap, and the capillary (attractive, >= 0) and lubrication (repulsive when
+  // the gap closes) force magnitudes; for per-bridge output
+  int bridge_state(int i, int m, double &gap, double &fc, double &fl);
+  int liquid_on() const { return liquid_active; }
 
  protected:
   // per type pair liquid coefficients (index [i][j], 1-based, symmetric)
@@ -73,9 +79,8 @@ class PairGranularCapillary : public PairGranular {
   };
   std::vector<YLEntry> yl_tables;    // built in init_style(), reused while unchanged
   void build_yl_tables();
-  int **contact_hooke;    // 1 if the normal model is hooke (for the stability estimate)
-  double **kn_est, **gn_est;
 
+  int sv_base;    // index of the first single() output of ours in svector
   int maxbridge;
   std::string cutoff_arg;
   std::vector<std::string> coeff_history;    // every pair_coeff, replayed on restart

@@ -19,6 +19,23 @@ MPIRUN = os.environ.get("CAPILLARY_MPIRUN", "mpirun")
 NO_PLUGIN = os.environ.get("CAPILLARY_NO_PLUGIN", "") == "1"
 
 
+def _lammps_year():
+    """Year of the LAMMPS release behind $CAPILLARY_LMP (from 'lmp -h')."""
+    try:
+        p = subprocess.run([LMP, "-h"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           text=True, timeout=60)
+        m = re.search(r"Simulator - (?:\d+ )?\w+ (\d{4})", p.stdout)
+        return int(m.group(1)) if m else 0
+    except (OSError, subprocess.SubprocessError):
+        return 0
+
+
+LAMMPS_YEAR = _lammps_year()
+# 'compute reduce' of a local compute needs 'inputs local' since 2023; 2021 has no
+# such keyword (it takes local inputs as they come)
+REDUCE_LOCAL = " inputs local" if LAMMPS_YEAR >= 2023 else ""
+
+
 def header(plugin=True):
     if NO_PLUGIN or not plugin:
         return ""

@@ -85,6 +85,7 @@ def run_error_nan(deck_text, extra_files=None):
     echoed = set(l.strip() for l in deck_text.splitlines())
     for l in out.splitlines():
         if re.search(r"nan\b", l, re.I) and not ("ERROR" in l or l.startswith("Last command:")
+                                                 or l.startswith("Last input line:")
                                                  or l.strip() in echoed):
             raise AssertionError(f"'nan' outside the echo and the ERROR: {l!r}\n{out[-3000:]}")
     return out
@@ -126,14 +127,15 @@ class NumberErrors(ErrorCase):
         self.check(deck(f"capillary -0.07 0 volume {V}"), "surface tension -0.07", ">= 0")
 
     def test_nan_surface_tension(self):
-        self.check(deck(f"capillary nan 0 volume {V}"), "nan", nan=True)
+        self.check(deck(f"capillary nan 0 volume {V}"), "surface tension nan", "must be finite",
+                   nan=True)
 
     def test_inf_contact_angle(self):
-        self.check(deck(f"capillary 0.073 inf volume {V}"), "inf")
+        self.check(deck(f"capillary 0.073 inf volume {V}"), "contact angle inf", "must be finite")
 
     def test_overflow_surface_tension(self):
-        # 1e400 passes the character check of utils::numeric and becomes +inf
-        self.check(deck(f"capillary 1e400 0 volume {V}"), "surface tension inf",
+        # 1e400 overflows to +inf; the message quotes the argument as given
+        self.check(deck(f"capillary 1e400 0 volume {V}"), "surface tension 1e400",
                    "must be finite")
 
     def test_overflow_volume(self):
@@ -141,11 +143,12 @@ class NumberErrors(ErrorCase):
                    "must be finite")
 
     def test_nan_viscosity(self):
-        self.check(deck(f"capillary 0.073 0 volume {V} lubrication nan 4e-7"), "nan", nan=True)
+        self.check(deck(f"capillary 0.073 0 volume {V} lubrication nan 4e-7"),
+                   "viscosity nan", "must be finite", nan=True)
 
     def test_overflow_viscosity(self):
         self.check(deck(f"capillary 0.073 0 volume {V} lubrication 1e400 4e-7"),
-                   "viscosity inf", "must be finite")
+                   "viscosity 1e400", "must be finite")
 
     def test_theta_90(self):
         self.check(deck(f"capillary 0.073 90 volume {V}"), "contact angle 90", "[0, 90)")

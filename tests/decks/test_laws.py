@@ -42,7 +42,7 @@ pair_style granular/capillary 2.5e-3
 pair_coeff * * hooke {KN} {GN} tangential linear_history 8e5 1.0 0.3 damping velocity &
    capillary {GAMMA} {theta} volume {V} {model}
 compute pw all pair/local p13
-compute pws all reduce sum c_pw
+compute pws all reduce sum c_pw{ct.REDUCE_LOCAL}
 thermo_style custom step c_pws
 timestep 1e-7
 {pre}

@@ -32,8 +32,8 @@ pair_style granular/capillary
 pair_coeff * * hooke {KN} {GN} tangential linear_history 8e5 1.0 0.3 damping velocity &
    capillary {gamma} {theta} volume {V} {lub}
 compute pl all property/atom d_liquid
-variable l1 equal c_pl[1]
-variable l2 equal c_pl[2]
+variable l1 equal C_pl[1]
+variable l2 equal C_pl[2]
 variable nb equal f_CAPILLARY_BRIDGES[1]
 variable tot equal f_CAPILLARY_BRIDGES[8]
 variable gap equal x[2]-x[1]-{r1+r2:.17g}
@@ -135,7 +135,7 @@ velocity a2 set {-u} 0 0
 fix nve all nve/sphere
 variable F2 equal f_h2[1]
 compute pw all pair/local p13 p14
-compute pws all reduce sum c_pw[1] c_pw[2]
+compute pws all reduce sum c_pw[1] c_pw[2]{ct.REDUCE_LOCAL}
 variable fl equal c_pws[2]
 fix pr all print 50 "CAP s ${{gap}} ${{F2}} ${{fl}} ${{nb}}" screen yes
 run {nsteps}
