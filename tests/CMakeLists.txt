@@ -25,7 +25,8 @@ if(NOT LAMMPS_BINARY)
 endif()
 set(_env "CAPILLARY_LMP=${LAMMPS_BINARY}" "CAPILLARY_PLUGIN=$<TARGET_FILE:capillaryplugin>"
          "CAPILLARY_MPIRUN=${CAP_MPIRUN}"
-         "CAPILLARY_LAWVALUES=$<TARGET_FILE:capillary_law_values>" "CAPILLARY_SOURCE=${CMAKE_SOURCE_DIR}")
+         "CAPILLARY_LAWVALUES=$<TARGET_FILE:capillary_law_values>" "CAPILLARY_SOURCE=${CMAKE_SOURCE_DIR}"
+         "CAPILLARY_LAMMPS_SRC=${LAMMPS_HEADER_DIR}" "CAPILLARY_BUILD_DIR=${CMAKE_BINARY_DIR}")
 file(GLOB _decktests ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
 foreach(_t ${_decktests})
   get_filename_component(_name ${_t} NAME_WE)

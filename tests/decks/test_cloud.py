@@ -105,6 +105,16 @@ def compare_dumps(tc, a, b, tol):
     return worst
 
 
+def assert_identical_dumps(tc, a, b):
+    """Every column of every atom equal to the last bit."""
+    cols, da = ct.read_dump(a)
+    _, db = ct.read_dump(b)
+    tc.assertEqual(sorted(da), sorted(db))
+    tc.assertGreater(max(max(abs(v) for v in row[0:3]) for row in da.values()), 0.0)
+    for i in da:
+        tc.assertEqual(da[i], db[i], f"atom {i}: {cols}")
+
+
 class Cloud(ct.DeckTest):
     def test_newton_and_momentum(self):
         body = STATS + """
@@ -211,12 +221,12 @@ fix nve all nve/sphere
         _, wg = run_cloud(pair="granular", a=a, body=dump)
         _, wc = run_cloud(pair="capillary-nokw", a=a, body=dump)
         _, wd = run_cloud(pair="capillary", a=a, liquid=0.0, body=dump)
-        # no liquid keywords: the very same arithmetic as pair granular
-        compare_dumps(self, os.path.join(wg, "final.dump"), os.path.join(wc, "final.dump"), 1e-12)
-        # liquid keywords but every atom dry: the same contact forces; the neighbour
-        # list is the same too (bridges reach their partners through the ghost
-        # cut-off, not the pair cut-off), so the runs stay together
-        compare_dumps(self, os.path.join(wg, "final.dump"), os.path.join(wd, "final.dump"), 1e-12)
+        # no liquid keywords: the very same arithmetic as pair granular, bit for bit
+        assert_identical_dumps(self, os.path.join(wg, "final.dump"), os.path.join(wc, "final.dump"))
+        # liquid keywords but every atom dry: the same contact forces and the same
+        # neighbour list (bridges reach their partners through the ghost cut-off,
+        # not the pair cut-off), so the runs stay identical too
+        assert_identical_dumps(self, os.path.join(wg, "final.dump"), os.path.join(wd, "final.dump"))
 
 
 if __name__ == "__main__":
