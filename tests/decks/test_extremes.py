@@ -196,14 +196,18 @@ class TimeStep(ct.DeckTest):
                  'print "CAP v $(vx[1]:%.17g) $(vx[2]:%.17g) $(x[1]:%.17g) $(x[2]:%.17g)"\n')
         return self._run(two_atoms(R, R, 1e-6, extra=extra))
 
+    # The ERROR an unstable collision may end in: the pair flies apart and leaves the
+    # fixed box, which LAMMPS reports as lost atoms.  Any other ERROR fails the test.
+    UNSTABLE = r"ERROR: Lost atoms: original 2 current [01]"
+
     def _run(self, deck):
-        # either a complete run with finite numbers or a clean ERROR
+        # either a complete run with finite numbers or the expected clean ERROR
         try:
             out, _ = ct.run(deck)
             return out
         except AssertionError as e:
             msg = str(e)
-            self.assertIn("ERROR", msg)
+            self.assertRegex(msg, self.UNSTABLE)
             self.assertNotRegex(msg, r"Segmentation|signal \d+|core dumped")
             return msg
 
@@ -284,9 +288,6 @@ class Energy(ct.DeckTest):
         self.assertLess(errs[3], 1e-4, errs)
 
 
-if __name__ == "__main__":
-    unittest.main()
-
 
 class HighInertia(ct.DeckTest):
     """I = 1 (five times the study's largest) on the tiny shear scene: the run
@@ -322,3 +323,7 @@ class HighInertia(ct.DeckTest):
             self.assertRel(a, s["liq"][0], 1e-12, "liquid")
         for b, b0, lost, formed in zip(s["Bnow"], s["B0"], s["Blost"], s["Bform"]):
             self.assertEqual(b, b0 - lost + formed)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -146,7 +146,7 @@ run {nsteps}
         vn = 2 * u
         R = math.sqrt(r1 * r2)
         kap = ct.kappa(0.073, 0.0)
-        n_over = 0
+        n_over = n_single = 0
         for gap, F2, fl_single, nb in rows:
             self.assertEqual(nb, 1.0)
             lub = ct.lub_force(gap, vn, eta, r1, r2, d0)
@@ -157,9 +157,15 @@ run {nsteps}
                 self.assertRel(lub, 1.5 * math.pi * R * R * eta * vn / d0, 1e-14)
                 expect = -kap * R + lub + KN * (-gap) + GN * vn
             self.assertRel(F2, expect, 1e-9, f"gap {gap}")
-            if gap < (r1 + r2) * 0.0 + 1e-3 and abs(fl_single) > 0:
-                self.assertRel(fl_single, lub, 1e-9, "single() lubrication")
+            # compute pair/local lists the pair while r is below pair granular's cut-off,
+            # 2 max(R) without a cutoff argument; beyond it the pair is not listed
+            if gap < 2 * max(r1, r2) - (r1 + r2):
+                self.assertRel(fl_single, lub, 1e-9, f"single() lubrication at gap {gap}")
+                n_single += 1
+            else:
+                self.assertEqual(fl_single, 0.0)
         self.assertGreater(n_over, 1, "no step under overlap")
+        self.assertGreater(n_single, n_over, "single() checked on no bridged gap > 0")
 
 
 class TimestepWarning(unittest.TestCase):

@@ -260,8 +260,24 @@ TEST(LubricationBound, ValueAndLimits)
   EXPECT_DOUBLE_EQ(Capillary::lubrication_bound(2e-7, 1e-7, 0), 2.0);
   EXPECT_DOUBLE_EQ(Capillary::lubrication_bound(2e-7, 1e-7, 4), 0.5);
   EXPECT_EQ(Capillary::lubrication_bound(2e-7, 0.0, 4), HUGE_VAL);
-  // an explicit dashpot update v' = v (1 - c dt / m) with c at the bound of one
-  // bridge stops the pair in one step and never reverses it
-  const double m = 3e-7, dt = 1e-7, c = Capillary::lubrication_bound(m, dt, 1);
-  EXPECT_GE(1.0 - c * dt / m, 0.0);
+}
+
+// What the bound is for (Gershgorin): an atom of mass m_i with Z bridges, each dashpot
+// at the bound of its own pair, m_eff,k / (Z dt), gets sum_k c_k dt / m_i <= 1, whatever
+// its partners' masses, so one explicit step cannot reverse its velocity.
+TEST(LubricationBound, RowSumAtMostOne)
+{
+  const double dt = 1e-7;
+  const double masses[] = {1e-9, 3e-8, 2e-7, 5e-6, 1e-4};
+  for (double mi : masses)
+    for (int z = 1; z <= 12; z++) {
+      double row = 0.0;
+      for (int k = 0; k < z; k++) {
+        const double mj = masses[(k * 7 + z) % 5];
+        const double meff = mi * mj / (mi + mj);
+        row += Capillary::lubrication_bound(meff, dt, z) * dt / mi;
+      }
+      EXPECT_LE(row, 1.0) << "m_i " << mi << ", Z " << z;
+      EXPECT_GT(row, 0.0);
+    }
 }

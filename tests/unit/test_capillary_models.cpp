@@ -50,10 +50,14 @@ TEST(Willett, ZeroBeyondRuptureAndMonotone)
   }
 }
 
-TEST(Willett, SymmetricInRadii)
+// Unequal spheres enter both laws through R' = 2 Ri Rj / (Ri + Rj): a hand value
+// (2 * 4 * 6 / 10 = 4.8, in 1e-4 m) and its bounds min(Ri, Rj) < R' < 2 min(Ri, Rj)
+TEST(HarmonicRadius, HandValueAndBounds)
 {
-  EXPECT_DOUBLE_EQ(willett_force(1e-5, KAP, harmonic_radius(RI, RJ), V),
-                   willett_force(1e-5, KAP, harmonic_radius(RJ, RI), V));
+  EXPECT_REL(harmonic_radius(RI, RJ), 4.8e-4, 1e-15);
+  EXPECT_REL(harmonic_radius(RI, RI), RI, 1e-15);
+  EXPECT_LT(harmonic_radius(RI, 100.0 * RI), 2.0 * RI);
+  EXPECT_GT(harmonic_radius(RI, 1.01 * RI), RI);
 }
 
 TEST(Rabinovich, ImmersionDepthBothForms)
@@ -93,8 +97,6 @@ TEST(Rabinovich, LimitsAndSymmetry)
   const double dr = rupture_distance(V, 0.0);
   EXPECT_EQ(rabinovich_force_cut(1.0001 * dr, G, 0.0, RH, V, dr), 0.0);
   EXPECT_GT(rabinovich_force_cut(0.9999 * dr, G, 0.0, RH, V, dr), 0.0);
-  EXPECT_DOUBLE_EQ(rabinovich_force(1e-5, G, 0.0, harmonic_radius(RI, RJ), V),
-                   rabinovich_force(1e-5, G, 0.0, harmonic_radius(RJ, RI), V));
   // continuous at contact
   EXPECT_REL(rabinovich_force(1e-14, G, 0.0, RH, V), rabinovich_force(0.0, G, 0.0, RH, V), 1e-8);
 }
