@@ -92,6 +92,7 @@ FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
   for (double &o : out) o = 0.0;
   last_analysis = -1;
 
+  create_attribute = 1;
   FixAgglomerate::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
@@ -410,6 +411,13 @@ void FixAgglomerate::grow_arrays(int nmax)
   memory->grow(state, nmax, "agglomerate:state");
   memory->grow(inagg, nmax, "agglomerate:inagg");
   vector_atom = inagg;
+}
+
+// an atom created during the run (create_atoms, fix pour, ...) is neither an initial
+// member nor in the agglomerate
+void FixAgglomerate::set_arrays(int i)
+{
+  state[i] = inagg[i] = 0.0;
 }
 
 void FixAgglomerate::copy_arrays(int i, int j, int /*delflag*/)

@@ -36,6 +36,7 @@ class FixAgglomerate : public Fix {
   double compute_vector(int) override;
 
   void grow_arrays(int) override;
+  void set_arrays(int) override;
   void copy_arrays(int, int, int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;

@@ -19,7 +19,7 @@ using namespace FixConst;
 
 FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr),
-    nbridge_out(nullptr)
+    nbridge_out(nullptr), nmax_grown(0)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix CAPILLARY/BRIDGE command: expected 'maxbridge'");
   maxbridge = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -27,6 +27,9 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
 
   restart_global = 1;
   restart_peratom = 1;
+  // atoms created during the simulation (create_atoms, fix pour, fix deposit,
+  // read_data add) start without bridges: set_arrays() clears their slot
+  create_attribute = 1;
   comm_forward = 2;
   maxexchange = 1 + 2 * maxbridge;
 
@@ -48,7 +51,6 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   FixCapillaryBridge::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nmax; i++) nbridge[i] = 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -145,11 +147,30 @@ double FixCapillaryBridge::compute_vector(int n)
 
 void FixCapillaryBridge::grow_arrays(int nmax)
 {
+  // new slots hold no bridges, whoever fills them
+  const int old = nbridge ? nmax_grown : 0;
   memory->grow(nbridge, nmax, "capillary/bridge:nbridge");
   memory->grow(partner, nmax, maxbridge, "capillary/bridge:partner");
   memory->grow(volume, nmax, maxbridge, "capillary/bridge:volume");
   memory->grow(nbridge_out, nmax, "capillary/bridge:nbridge_out");
+  for (int i = old; i < nmax; i++) {
+    nbridge[i] = 0;
+    nbridge_out[i] = 0.0;
+  }
+  nmax_grown = nmax;
   vector_atom = nbridge_out;
+}
+
+void FixCapillaryBridge::set_arrays(int i)
+{
+  nbridge[i] = 0;
+  nbridge_out[i] = 0.0;
+  // and no liquid: fix property/atom of 2021 leaves a new atom the d_liquid of
+  // whichever atom held the slot before, which would create liquid from nothing.
+  // Liquid given to new atoms afterwards (set, fix capillary/wet) is kept.
+  int flag, cols;
+  const int k = atom->find_custom("liquid", flag, cols);
+  if (k >= 0 && flag == 1 && cols == 0) atom->dvector[k][i] = 0.0;
 }
 
 void FixCapillaryBridge::copy_arrays(int i, int j, int /*delflag*/)

@@ -49,6 +49,7 @@ class FixCapillaryBridge : public Fix {
   void update_output();    // copy counts into vector_atom
 
   void grow_arrays(int) override;
+  void set_arrays(int) override;
   void copy_arrays(int, int, int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;
@@ -65,6 +66,7 @@ class FixCapillaryBridge : public Fix {
 
  private:
   double *nbridge_out;    // per-atom output (a double copy of nbridge)
+  int nmax_grown;         // size of the per-atom arrays
 };
 
 }    // namespace LAMMPS_NS

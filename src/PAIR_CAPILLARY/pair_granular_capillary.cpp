@@ -146,6 +146,21 @@ void PairGranularCapillary::allocate_liquid()
 }
 
 /* ----------------------------------------------------------------------
+   a number, the whole word, with the same ERROR on every LAMMPS version
+   (utils::numeric of 2021 reads "1e" as 1, later ones word their own
+   messages); inf and nan are returned for the caller to judge
+------------------------------------------------------------------------- */
+
+double PairGranularCapillary::strict_number(const char *s, const char *cmd, const char *what)
+{
+  char *end = nullptr;
+  const double v = strtod(s, &end);
+  if (end == s || *end != '\0')
+    error->all(FLERR, "{}: {} '{}' is not a number", cmd, what, s);
+  return v;
+}
+
+/* ----------------------------------------------------------------------
    pair_style granular/capillary [cutoff] [maxbridge N]
 ------------------------------------------------------------------------- */
 
@@ -164,7 +179,7 @@ void PairGranularCapillary::settings(int narg, char **arg)
                    "must be between 1 and 1000", arg[iarg + 1]);
       iarg += 2;
     } else {
-      const double c = utils::numeric(FLERR, arg[iarg], false, lmp);
+      const double c = strict_number(arg[iarg], "pair_style granular/capillary", "cutoff");
       if (!(c > 0.0) || !std::isfinite(c))
         error->all(FLERR, "Illegal pair_style granular/capillary command: cutoff {} "
                    "must be positive", arg[iarg]);
@@ -254,11 +269,9 @@ void PairGranularCapillary::coeff(int narg, char **arg)
   // a number that must be finite: inf, nan and overflow (1e400) get the same ERROR on
   // every LAMMPS version (utils::numeric accepts some of them in 2021, not later)
   auto num = [&](const char *s, const char *what) {
-    char *end = nullptr;
-    const double v = strtod(s, &end);
-    if (end != s && *end == '\0' && !std::isfinite(v))
-      error->all(FLERR, "{}: {} {} must be finite", cmd, what, s);
-    return utils::numeric(FLERR, s, false, lmp);
+    const double v = strict_number(s, cmd, what);
+    if (!std::isfinite(v)) error->all(FLERR, "{}: {} {} must be finite", cmd, what, s);
+    return v;
   };
 
   int iarg = 2;
@@ -424,13 +437,19 @@ void PairGranularCapillary::init_style()
   // (not the pair cut-off) must cover that reach plus the skin.  The neighbour
   // list, its bins and so the contact forces stay exactly those of pair granular.
   double reach = 0.0;
+  int ireach = 0, jreach = 0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       if (!cap_on[i][j]) continue;
       const double ri = MAX(maxrad_dynamic[i], maxrad_frozen[i]);
       const double rj = MAX(maxrad_dynamic[j], maxrad_frozen[j]);
-      reach = MAX(reach, ri + rj + drupt[i][j]);
+      if (ri + rj + drupt[i][j] > reach) {
+        reach = ri + rj + drupt[i][j];
+        ireach = i;
+        jreach = j;
+      }
     }
+  if (liquid_active) check_reach(reach, ireach, jreach);
   if (liquid_active && reach + neighbor->skin > comm->cutghostuser) {
     comm->cutghostuser = reach + neighbor->skin;
     if (comm->me == 0)
@@ -451,6 +470,38 @@ void PairGranularCapillary::setup()
 {
   PairGranular::setup();
   stability_warning();
+}
+
+/* ----------------------------------------------------------------------
+   geometry the bridge model cannot handle, stopped before LAMMPS builds
+   ghosts for it: a bridge longer than half a periodic length would link an
+   atom to two images of one partner, and a reach beyond the whole box (an
+   absurd bridge volume) would make every wet pair a bridge and the ghost
+   region of every rank the whole system or, periodic, many images of it
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::check_reach(double reach, int i, int j)
+{
+  const char *dim = "xyz";
+  const double *prd = domain->prd;
+  const double skin = neighbor->skin;
+  if (!std::isfinite(reach))
+    error->all(FLERR, "pair granular/capillary: the bridge reach of types {} {} is not finite "
+               "(bridge volume {})", i, j, vbridge[i][j]);
+  for (int d = 0; d < 3; d++) {
+    if (domain->periodicity[d] && 2.0 * (reach + skin) > prd[d])
+      error->all(FLERR, "pair granular/capillary: the bridge reach {:.6g} (types {} {}: 2 R_max "
+                 "+ d_rupt, d_rupt = {:.6g} for bridge volume {:.6g}) plus the skin {:.6g} is "
+                 "more than half the periodic box length {:.6g} in {}: a bridge could link an "
+                 "atom to two images of its partner; use a longer box or a smaller volume",
+                 reach, i, j, drupt[i][j], vbridge[i][j], skin, prd[d], dim[d]);
+  }
+  const double lmax = MAX(prd[0], MAX(prd[1], prd[2]));
+  if (reach > lmax)
+    error->all(FLERR, "pair granular/capillary: the bridge reach {:.6g} (types {} {}: d_rupt = "
+               "{:.6g} for bridge volume {:.6g}) is longer than the box ({:.6g} x {:.6g} x "
+               "{:.6g}): every pair of wet atoms would be bridged; check the bridge volume",
+               reach, i, j, drupt[i][j], vbridge[i][j], prd[0], prd[1], prd[2]);
 }
 
 /* ----------------------------------------------------------------------
@@ -492,6 +543,22 @@ double PairGranularCapillary::init_one(int i, int j)
   delta0[j][i] = delta0[i][j];
   kap[j][i] = kap[i][j];
   drupt[j][i] = drupt[i][j];
+
+  // the contact cut-off, known once the last type pair is initialised: like the
+  // bridge reach it must not wrap around a periodic box (an absurd cutoff argument
+  // would otherwise make LAMMPS build ghosts of many images)
+  if (i == 1 && j == 1) cutmax_seen = 0.0;
+  cutmax_seen = MAX(cutmax_seen, cutoff);
+  if (i == atom->ntypes && j == atom->ntypes) {
+    const char *dim = "xyz";
+    for (int d = 0; d < 3; d++)
+      if (domain->periodicity[d] && 2.0 * (cutmax_seen + neighbor->skin) > domain->prd[d])
+        error->all(FLERR, "pair granular/capillary: the pair cut-off {:.6g} plus the skin {:.6g} "
+                   "is more than half the periodic box length {:.6g} in {}{}", cutmax_seen,
+                   neighbor->skin, domain->prd[d], dim[d],
+                   cutoff_arg.empty() ? " (the cut-off is twice the largest radius)"
+                                      : "; check the cutoff argument of pair_style");
+  }
 
   return cutoff;
 }
@@ -775,8 +842,10 @@ void PairGranularCapillary::bridge_events()
   const int *type = atom->type;
   const tagint *tag = atom->tag;
 
+  double **vel = atom->v;
   std::vector<double> rupt, cand;
   int missing = 0;
+  nonfinite = {0, 0};
   for (int i = 0; i < nlocal; i++) {
     for (int m = 0; m < fixb->nbridge[i]; m++) {
       const tagint jt = fixb->partner[i][m];
@@ -788,6 +857,11 @@ void PairGranularCapillary::bridge_events()
       if (jt < tag[i]) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double gap = sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
+      // a non-finite position or velocity would make the bridge force NaN: stop with
+      // the IDs (one sum: NaN and inf propagate through it)
+      const double probe = gap + vel[i][0] + vel[i][1] + vel[i][2] + vel[j][0] + vel[j][1] + vel[j][2];
+      if (!std::isfinite(probe) && (nonfinite.first == 0 || tag[i] < nonfinite.first))
+        nonfinite = {tag[i], jt};
       const double v = fixb->volume[i][m];
       const double dr = Capillary::rupture_distance(v, theta[type[i]][type[j]]);
       if (gap > dr)
@@ -837,8 +911,19 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
                                            int missing)
 {
   // one collective per step: how many events are there anywhere?
-  int mine[3] = {(int) rupt.size(), (int) cand.size(), missing}, tot[3];
-  MPI_Allreduce(mine, tot, 3, MPI_INT, MPI_SUM, world);
+  int mine[4] = {(int) rupt.size(), (int) cand.size(), missing, nonfinite.first != 0}, tot[4];
+  MPI_Allreduce(mine, tot, 4, MPI_INT, MPI_SUM, world);
+  if (tot[3]) {
+    // the lowest atom ID with a non-finite bridge, and its partner (error path only)
+    tagint ids[2] = {nonfinite.first ? nonfinite.first : MAXTAGINT, MAXTAGINT}, all[2];
+    MPI_Allreduce(&ids[0], &all[0], 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    if (ids[0] == all[0]) ids[1] = nonfinite.second;
+    MPI_Allreduce(&ids[1], &all[1], 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    error->all(FLERR, "pair granular/capillary: the bridge between atoms {} and {} has a "
+               "non-finite gap or velocity at step {}: the run has gone unstable (time step, "
+               "stiffness, or a non-finite value set by the input)", all[0], all[1],
+               update->ntimestep);
+  }
   if (tot[2])
     error->all(FLERR, "pair granular/capillary: a bridge partner is not among the ghost "
                "atoms of its atom's rank; increase the ghost cutoff (comm_modify cutoff)");
@@ -936,6 +1021,10 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
   fixb->nruptured += (bigint) rev.size();
   fixb->nformed += (bigint) formed.size();
   fixb->update_output();
+  // ghosts must see this step's bridge counts and liquid before the forces: the
+  // lubrication bound of a pair uses both atoms' counts, and each side of a bridge
+  // evaluates it, so both must read the same numbers (Newton's third law)
+  CapillaryCompat::forward_comm(comm, fixb);
 }
 
 /* ----------------------------------------------------------------------
@@ -1009,6 +1098,7 @@ void PairGranularCapillary::bridge_forces()
       double fc, fl;
       bridge_normal_force(i, j, fixb->volume[i][m], r, fc, fl);
       const double fpair = (fl - fc) / r;
+
       const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
       f[i][0] += fx;
       f[i][1] += fy;

@@ -24,6 +24,7 @@ PairStyle(granular/capillary,PairGranularCapillary);
 
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -105,6 +106,10 @@ class PairGranularCapillary : public PairGranular {
   void bridge_forces();
   void bridge_normal_force(int i, int j, double vb, double r, double &fc, double &fl) const;
   void stability_warning();
+  void check_reach(double reach, int i, int j);
+  double strict_number(const char *s, const char *cmd, const char *what);
+  double cutmax_seen = 0.0;
+  std::pair<tagint, tagint> nonfinite;    // lowest-ID bridge with a non-finite gap or velocity
 };
 
 }    // namespace LAMMPS_NS

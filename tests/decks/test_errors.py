@@ -118,10 +118,11 @@ class ErrorCase(unittest.TestCase):
 class NumberErrors(ErrorCase):
     def test_malformed_number(self):
         self.check(deck(f"capillary 0.07x 0 volume {V}"),
-                   "Expected floating point", "0.07x")
+                   "pair_coeff granular/capillary: surface tension '0.07x' is not a number")
 
     def test_malformed_volume(self):
-        self.check(deck("capillary 0.073 0 volume 2e-11q"), "Expected floating point", "2e-11q")
+        self.check(deck("capillary 0.073 0 volume 2e-11q"),
+                   "pair_coeff granular/capillary: bridge volume '2e-11q' is not a number")
 
     def test_negative_surface_tension(self):
         self.check(deck(f"capillary -0.07 0 volume {V}"), "surface tension -0.07", ">= 0")
@@ -253,7 +254,7 @@ class SetupErrors(ErrorCase):
         self.check(deck(style="maxbridge"), "maxbridge needs a value")
 
     def test_bad_pair_style_argument(self):
-        self.check(deck(style="foo"), "Expected floating point", "'foo'")
+        self.check(deck(style="foo"), "pair_style granular/capillary: cutoff 'foo' is not a number")
 
     def test_negative_cutoff(self):
         self.check(deck(style="-1e-3"), "cutoff -1e-3", "must be positive")

@@ -1,0 +1,146 @@
+"""The liquid model inside ordinary LAMMPS workflows: atoms created during a
+simulation, atom sorting and maps, geometry the model cannot handle and non-finite
+states (each a clean ERROR that names the problem)."""
+import os
+import re
+import unittest
+
+import captest as ct
+import test_cloud as tc
+
+STATS = ('variable nb equal f_CAPILLARY_BRIDGES[1]\n'
+         'variable nf equal f_CAPILLARY_BRIDGES[4]\n'
+         'variable nr equal f_CAPILLARY_BRIDGES[5]\n'
+         'variable tot equal f_CAPILLARY_BRIDGES[8]\n')
+
+
+def series(out):
+    return [r[:4] for r in ct.values(out, "s")]
+
+
+PRINT = 'fix pr all print 100 "CAP s ${nb} ${nf} ${nr} $(v_tot:%.17g)" screen yes\n'
+
+
+class NewAtoms(ct.DeckTest):
+    """A sphere created in a wet cloud between runs starts dry and without bridges:
+    the bridge history of the cloud is the same as without it."""
+
+    # a small dry sphere at the box corner, which no lattice sphere touches
+    CREATE = ("create_atoms 1 single 1e-5 1e-5 1e-5 units box\n"
+              "set atom 101 diameter 1e-4 density 2600\n")
+
+    def run_pair(self, nprocs):
+        body = STATS + PRINT + "run 600\n"
+        ref, _ = tc.run_cloud(nprocs=nprocs, body=body + body.replace(PRINT, ""))
+        out, wd = tc.run_cloud(nprocs=nprocs, body=body + self.CREATE + body.replace(PRINT, "") +
+                               "write_dump all custom final.dump id f_CAPILLARY_BRIDGES d_liquid "
+                               "modify sort id\n")
+        return ref, out, wd
+
+    def check(self, nprocs):
+        ref, out, wd = self.run_pair(nprocs)
+        self.assertGreater(series(ref)[-1][2] + series(ref)[-1][1], 0, "no bridge event")
+        self.assertEqual(series(out), series(ref))
+        _, d = ct.read_dump(os.path.join(wd, "final.dump"))
+        self.assertEqual(d[101], [0.0, 0.0], "the new sphere has bridges or liquid")
+
+    def test_create_atoms_serial(self):
+        self.check(1)
+
+    def test_create_atoms_two_ranks(self):
+        self.check(2)
+
+
+class SortAndMaps(ct.DeckTest):
+    """Sorting atoms in memory and the kind of ID map change nothing in the bridges."""
+
+    def run_with(self, modify, nprocs=1):
+        deck = tc.cloud(body=STATS + PRINT + "run 2000\n")
+        deck = deck.replace("atom_modify map array", modify)
+        out, _ = ct.run(deck, nprocs=nprocs, extra_files={"cloud.data": tc.cloud_data()})
+        return series(out)
+
+    def test_sort_and_map_styles(self):
+        ref = self.run_with("atom_modify map array sort 0 0.0")
+        self.assertGreater(ref[-1][2], 0, "no rupture: the comparison says little")
+        for modify in ("atom_modify map array sort 1 0.0005", "atom_modify map hash sort 7 0.0005",
+                       "atom_modify map yes sort 100 0.001"):
+            with self.subTest(modify=modify):
+                self.assertEqual(self.run_with(modify), ref)
+        self.assertEqual(self.run_with("atom_modify map hash sort 1 0.0005", nprocs=2), ref)
+
+
+def box_deck(boundary, edge, volume="2e-11", cutoff=""):
+    """Two touching wet spheres in a cubic box of the given edge."""
+    return ct.header() + f"""
+units si
+atom_style sphere
+atom_modify map array
+boundary {boundary}
+comm_modify vel yes
+region box block 0 {edge} 0 {edge} 0 {edge}
+create_box 1 box
+create_atoms 1 single {edge / 2 - 4e-4} {edge / 2} {edge / 2}
+create_atoms 1 single {edge / 2 + 4e-4} {edge / 2} {edge / 2}
+set group all diameter 8e-4 density 2600
+fix liq all property/atom d_liquid ghost yes
+set group all d_liquid 1e-10
+neighbor 1e-4 bin
+pair_style granular/capillary {cutoff}
+pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity &
+   capillary 0.073 0 volume {volume}
+fix nve all nve/sphere
+timestep 1e-7
+run 10
+"""
+
+
+class Geometry(ct.DeckTest):
+    def error(self, deck):
+        out, _ = ct.run(deck, expect_error=True, timeout=120)
+        return [l for l in out.splitlines() if l.startswith("ERROR")][0]
+
+    def test_periodic_box_shorter_than_twice_the_reach(self):
+        # reach 2 R + d_rupt = 8e-4 + 2.7e-4; the box of 2e-3 is shorter than twice that
+        err = self.error(box_deck("p p p", 2e-3))
+        for frag in ("bridge reach 0.00107", "half the periodic box length 0.002 in x",
+                     "bridge volume 2e-11"):
+            self.assertIn(frag, err)
+        ct.run(box_deck("p p p", 3e-3))    # long enough: runs
+
+    def test_absurd_volumes(self):
+        # found by random decks: these hung, segfaulted or died without an ERROR line
+        for vol in ("1e20", "1e308", "89.999"):
+            for boundary in ("p p p", "f f f"):
+                with self.subTest(volume=vol, boundary=boundary):
+                    err = self.error(box_deck(boundary, 0.01, volume=vol))
+                    self.assertIn("bridge reach", err)
+                    self.assertIn("bridge volume", err)
+
+    def test_malformed_cutoff(self):
+        err = self.error(box_deck("p p p", 0.01, cutoff="1e maxbridge 24"))
+        self.assertIn("cutoff '1e' is not a number", err)
+
+    def test_cutoff_longer_than_half_the_box(self):
+        err = self.error(box_deck("p p p", 0.01, cutoff="0.006"))
+        self.assertIn("pair cut-off 0.006", err)
+        self.assertIn("cutoff argument of pair_style", err)
+
+
+class NonFinite(ct.DeckTest):
+    def test_nan_velocity_stops_with_the_ids(self):
+        # NaN = inf - inf, from a variable (set and velocity reject a literal nan)
+        body = ("run 10\nvariable nanv atom (1e308*10)-(1e308*10)\nset atom 7 vx v_nanv\n"
+                "run 5\n")
+        for nprocs in (1, 2):
+            with self.subTest(nprocs=nprocs):
+                out, _ = ct.run(tc.cloud(body=body), nprocs=nprocs, expect_error=True,
+                                extra_files={"cloud.data": tc.cloud_data()})
+                err = [l for l in out.splitlines() if l.startswith("ERROR")][0]
+                m = re.search(r"bridge between atoms (\d+) and (\d+) has a non-finite gap", err)
+                self.assertIsNotNone(m, err)
+                self.assertIn(7, (int(m.group(1)), int(m.group(2))))
+
+
+if __name__ == "__main__":
+    unittest.main()
