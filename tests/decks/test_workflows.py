@@ -142,5 +142,33 @@ class NonFinite(ct.DeckTest):
                 self.assertIn(7, (int(m.group(1)), int(m.group(2))))
 
 
+class NewtonUnderTheLubricationBound(ct.DeckTest):
+    """eta = 1 Pa s: the lubrication bound m_eff / (Z dt) is active on every bridge, and
+    Z changes on the steps with events.  Both atoms of a bridge must use the same Z, so
+    the total force stays zero at every step, in serial and on 2 ranks."""
+
+    def test_sum_of_forces_every_step(self):
+        body = STATS + """
+variable fabs atom abs(fx)+abs(fy)+abs(fz)
+compute fs all reduce sum fx fy fz
+compute fa all reduce sum v_fabs
+fix pr all print 1 "CAP s ${nb} ${nf} ${nr} $(c_fs[1]:%.17g) $(c_fs[2]:%.17g) $(c_fs[3]:%.17g) $(c_fa:%.17g)" screen yes
+run 1500
+"""
+        runs = []
+        for nprocs in (1, 2):
+            deck = tc.cloud(body=body).replace("lubrication 1e-3 4e-7", "lubrication 1.0 4e-7")
+            out, _ = ct.run(deck, nprocs=nprocs, extra_files={"cloud.data": tc.cloud_data()})
+            rows = ct.values(out, "s")
+            self.assertGreater(len(rows), 1000)
+            events = [k for k in range(1, len(rows)) if rows[k][1:3] != rows[k - 1][1:3]]
+            self.assertGreater(len(events), 3, "too few steps with bridge events")
+            for r in rows:
+                for k in (3, 4, 5):
+                    self.assertLess(abs(r[k]), 1e-12 * r[6], f"sum of forces on {nprocs} rank(s)")
+            runs.append([r[:3] for r in rows])
+        self.assertEqual(runs[0], runs[1], "bridge events differ between 1 and 2 ranks")
+
+
 if __name__ == "__main__":
     unittest.main()
