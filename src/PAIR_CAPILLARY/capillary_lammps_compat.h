@@ -12,6 +12,7 @@
                                 Comm::forward_comm(Fix *) since 2022
      reverse_comm(comm, fix)    likewise for reverse_comm
      minimum_image(domain, d)   Domain::minimum_image(FLERR, ...) since 2025/26
+     min_user_multi_cutoff(...) comm_modify cutoff/multi; cutoff/multi/old in 2021 only
      granular_contact(...)      the contact model LAMMPS parsed for a type pair:
                                 PairGranular's private arrays in 2021, its
                                 public GranularModel objects since 2023
@@ -24,6 +25,7 @@
 #include "domain.h"
 #include "pair_granular.h"
 
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -70,6 +72,27 @@ template <class D> void minimum_image_impl(D *d, double *dx, Second)
   d->minimum_image(dx[0], dx[1], dx[2]);
 }
 template <class D> void minimum_image(D *d, double *dx) { minimum_image_impl(d, dx, First()); }
+
+// The smallest user ghost cut-off of comm_modify mode multi (cutoff/multi, per
+// collection) or, in 2021 only, mode multi/old (cutoff/multi/old, per type); 0 if the
+// user gave none.  Mode numbers as in comm.h: 0 single, 1 multi, 2 multi/old (2021).
+template <class C> double multiold_cutoff(C *c, int ntypes, First, decltype(c->cutusermultiold) = nullptr)
+{
+  if (!c->cutusermultiold) return 0.0;
+  double m = HUGE_VAL;
+  for (int t = 1; t <= ntypes; t++) m = c->cutusermultiold[t] < m ? c->cutusermultiold[t] : m;
+  return m;
+}
+template <class C> double multiold_cutoff(C *, int, Second) { return 0.0; }
+
+template <class C> double min_user_multi_cutoff(C *c, int ntypes)
+{
+  if (c->mode == 2) return multiold_cutoff(c, ntypes, First());
+  if (!c->cutusermulti || c->ncollections_cutoff < 1) return 0.0;
+  double m = HUGE_VAL;
+  for (int k = 0; k < c->ncollections_cutoff; k++) m = c->cutusermulti[k] < m ? c->cutusermulti[k] : m;
+  return m;
+}
 
 // The normal contact model of a type pair, as LAMMPS parsed it.
 struct Contact {

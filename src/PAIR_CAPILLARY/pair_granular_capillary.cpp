@@ -450,7 +450,20 @@ void PairGranularCapillary::init_style()
       }
     }
   if (liquid_active) check_reach(reach, ireach, jreach);
-  if (liquid_active && reach + neighbor->skin > comm->cutghostuser) {
+  if (liquid_active && comm->mode != 0) {
+    // comm_modify mode multi: each collection has its own ghost cut-off, which LAMMPS
+    // sizes for contacts only.  Bridges need every one to cover their reach.
+    const double need = reach + neighbor->skin;
+    const double have = CapillaryCompat::min_user_multi_cutoff(comm, atom->ntypes);
+    if (have < need)
+      error->all(FLERR, "pair granular/capillary: with comm_modify mode {} the ghost cut-off "
+                 "of every {} must cover the bridge reach {:.8g} + skin {:.8g}: add "
+                 "'comm_modify cutoff/multi{} * {:.8g}' (the smallest given is {:.8g})",
+                 comm->mode == 2 ? "multi/old" : "multi",
+                 comm->mode == 2 ? "atom type" : "collection", reach, neighbor->skin,
+                 comm->mode == 2 ? "/old" : "", need, have);
+  }
+  if (liquid_active && comm->mode == 0 && reach + neighbor->skin > comm->cutghostuser) {
     comm->cutghostuser = reach + neighbor->skin;
     if (comm->me == 0)
       utils::logmesg(lmp, "pair granular/capillary: ghost cutoff set to {:.8g} "

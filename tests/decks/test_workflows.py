@@ -170,5 +170,63 @@ run 1500
         self.assertEqual(runs[0], runs[1], "bridge events differ between 1 and 2 ranks")
 
 
+def bidisperse(neigh, comm, steps=100):
+    """Small spheres (d = 0.4 mm) on a lattice round one large sphere (size ratio 5),
+    every sphere wet: bridges between small ones and between small and large."""
+    return ct.header() + f"""
+units si
+atom_style sphere
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+region box block 0 0.006 0 0.006 0 0.006
+create_box 2 box
+lattice sc 4.5e-4
+create_atoms 1 box
+set type 1 diameter 4e-4 density 2600
+region hole sphere 3e-3 3e-3 3e-3 1.3e-3 units box
+delete_atoms region hole
+create_atoms 2 single 3e-3 3e-3 3e-3 units box
+set type 2 diameter 2e-3 density 2600
+fix liq all property/atom d_liquid ghost yes
+set group all d_liquid 1e-11
+neighbor 1e-4 {neigh}
+{comm}
+pair_style granular/capillary maxbridge 100
+pair_coeff * * hooke 1e6 0.01 tangential linear_history 8e5 1.0 0.3 damping velocity &
+   capillary 0.073 0 volume 2e-12
+fix nve all nve/sphere
+timestep 1e-7
+{STATS}
+fix pr all print 10 "CAP s ${{nb}} ${{nf}} ${{nr}} $(v_tot:%.17g)" screen yes
+run {steps}
+"""
+
+
+class CommMulti(ct.DeckTest):
+    """comm_modify mode multi with per-collection ghost cut-offs that cover the bridge
+    reach gives the bridges of mode single; without them, an ERROR says what to add.
+    (The bed churns bridges fast and its contacts are nearly elastic, so round-off
+    differences of the two neighbour lists grow: 100 steps are compared.)"""
+
+    def test_same_bridges_as_single(self):
+        single, _ = ct.run(bidisperse("bin", ""), nprocs=2)
+        # reach of two large spheres 2e-3 + d_rupt 1.26e-4, plus the skin
+        multi, _ = ct.run(bidisperse("multi", "comm_modify mode multi cutoff/multi * 2.3e-3"),
+                          nprocs=2)
+        s, m = series(single), series(multi)
+        self.assertGreater(s[0][0], 900)
+        self.assertGreater(s[-1][1] + s[-1][2], s[0][1], "no bridge event")
+        self.assertEqual([r[:3] for r in m], [r[:3] for r in s])
+        for a, b in zip(s, m):
+            self.assertRel(a[3], b[3], 1e-13, "total liquid")
+
+    def test_error_names_what_to_add(self):
+        out, _ = ct.run(bidisperse("multi", "comm_modify mode multi"), expect_error=True)
+        err = [l for l in out.splitlines() if l.startswith("ERROR")][0]
+        self.assertIn("comm_modify mode multi", err)
+        self.assertIn("comm_modify cutoff/multi * 0.0022", err)
+
+
 if __name__ == "__main__":
     unittest.main()
