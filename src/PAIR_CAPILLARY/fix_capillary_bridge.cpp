@@ -7,9 +7,11 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "memory.h"
 
+#include <cmath>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -18,8 +20,9 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr),
-    nbridge_out(nullptr), nmax_grown(0)
+    Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr), share(nullptr),
+    carried(nullptr), selftag(nullptr), comm_selftag(0), nbridge_out(nullptr), leaving(nullptr),
+    nmax_grown(0)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix CAPILLARY/BRIDGE command: expected 'maxbridge'");
   maxbridge = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -31,11 +34,11 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   // read_data add) start without bridges: set_arrays() clears their slot
   create_attribute = 1;
   comm_forward = 2;
-  maxexchange = 1 + 2 * maxbridge;
+  maxexchange = 3 + 3 * maxbridge;
 
   // global vector: see compute_vector()
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = 10;
   global_freq = 1;
   extvector = 0;
   // per-atom vector: number of bridges
@@ -43,8 +46,8 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   size_peratom_cols = 0;
   peratom_freq = 1;
 
-  nformed = nruptured = ndrained = 0;
-  vdrained = 0.0;
+  nformed = nruptured = ndrained = nended = 0;
+  vdrained = vremoved_local = 0.0;
   initialised = 0;
   liquid_index = -1;
 
@@ -62,6 +65,10 @@ FixCapillaryBridge::~FixCapillaryBridge()
   memory->destroy(nbridge);
   memory->destroy(partner);
   memory->destroy(volume);
+  memory->destroy(share);
+  memory->destroy(carried);
+  memory->destroy(selftag);
+  memory->destroy(leaving);
   memory->destroy(nbridge_out);
 }
 
@@ -81,11 +88,12 @@ int FixCapillaryBridge::find_bridge(int i, tagint jtag) const
   return -1;
 }
 
-int FixCapillaryBridge::add_bridge(int i, tagint jtag, double v)
+int FixCapillaryBridge::add_bridge(int i, tagint jtag, double v, double s)
 {
   if (nbridge[i] >= maxbridge) return 0;
   partner[i][nbridge[i]] = jtag;
   volume[i][nbridge[i]] = v;
+  share[i][nbridge[i]] = s;
   nbridge[i]++;
   return 1;
 }
@@ -100,9 +108,34 @@ int FixCapillaryBridge::remove_bridge(int i, tagint jtag, double &v)
   for (int k = m + 1; k < nbridge[i]; k++) {
     partner[i][k - 1] = partner[i][k];
     volume[i][k - 1] = volume[i][k];
+    share[i][k - 1] = share[i][k];
   }
   nbridge[i]--;
   return 1;
+}
+
+/* ----------------------------------------------------------------------
+   what each owned atom carries: its free liquid and the shares it paid for its
+   bridges.  Bridge events move liquid between the two and leave the sum alone;
+   drainage and removal of partners update it where they happen.  Re-synced at
+   the start of every run, which also takes in d_liquid set between runs.
+------------------------------------------------------------------------- */
+
+void FixCapillaryBridge::sync_carried()
+{
+  const double *liq = (liquid_index >= 0) ? atom->dvector[liquid_index] : nullptr;
+  for (int i = 0; i < atom->nlocal; i++) {
+    double c = liq ? liq[i] : 0.0;
+    for (int m = 0; m < nbridge[i]; m++) c += share[i][m];
+    carried[i] = c;
+  }
+}
+
+double FixCapillaryBridge::removed_liquid()
+{
+  double all = 0.0;
+  MPI_Allreduce(&vremoved_local, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -116,7 +149,8 @@ void FixCapillaryBridge::update_output()
 /* ----------------------------------------------------------------------
    global vector: 1 bridges, 2 liquid in bridges, 3 free liquid,
    4 formed, 5 ruptured, 6 drained bridges, 7 drained liquid,
-   8 total liquid (bridges + free + drained)
+   8 total liquid (bridges + free + drained + removed with atoms),
+   9 liquid removed with atoms, 10 bridges ended by the removal of a partner
 ------------------------------------------------------------------------- */
 
 double FixCapillaryBridge::compute_vector(int n)
@@ -126,21 +160,23 @@ double FixCapillaryBridge::compute_vector(int n)
     return (double) c[n - 3];
   }
   if (n == 6) return vdrained;
+  if (n == 9) return (double) nended;
 
   const int nlocal = atom->nlocal;
   const double *liq = (liquid_index >= 0) ? atom->dvector[liquid_index] : nullptr;
-  double one[3] = {0.0, 0.0, 0.0}, all[3];
+  double one[4] = {0.0, 0.0, 0.0, vremoved_local}, all[4];
   for (int i = 0; i < nlocal; i++) {
     one[0] += nbridge[i];
     for (int m = 0; m < nbridge[i]; m++) one[1] += volume[i][m];
     if (liq) one[2] += liq[i];
   }
-  MPI_Allreduce(one, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(one, all, 4, MPI_DOUBLE, MPI_SUM, world);
   // each bridge is stored on both of its atoms
   all[0] *= 0.5;
   all[1] *= 0.5;
   if (n < 3) return all[n];
-  return all[1] + all[2] + vdrained;
+  if (n == 8) return all[3];
+  return all[1] + all[2] + vdrained + all[3];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -152,10 +188,15 @@ void FixCapillaryBridge::grow_arrays(int nmax)
   memory->grow(nbridge, nmax, "capillary/bridge:nbridge");
   memory->grow(partner, nmax, maxbridge, "capillary/bridge:partner");
   memory->grow(volume, nmax, maxbridge, "capillary/bridge:volume");
+  memory->grow(share, nmax, maxbridge, "capillary/bridge:share");
+  memory->grow(carried, nmax, "capillary/bridge:carried");
+  memory->grow(selftag, nmax, "capillary/bridge:selftag");
+  memory->grow(leaving, nmax, "capillary/bridge:leaving");
   memory->grow(nbridge_out, nmax, "capillary/bridge:nbridge_out");
   for (int i = old; i < nmax; i++) {
-    nbridge[i] = 0;
-    nbridge_out[i] = 0.0;
+    nbridge[i] = leaving[i] = 0;
+    nbridge_out[i] = carried[i] = 0.0;
+    selftag[i] = 0;
   }
   nmax_grown = nmax;
   vector_atom = nbridge_out;
@@ -163,8 +204,9 @@ void FixCapillaryBridge::grow_arrays(int nmax)
 
 void FixCapillaryBridge::set_arrays(int i)
 {
-  nbridge[i] = 0;
-  nbridge_out[i] = 0.0;
+  nbridge[i] = leaving[i] = 0;
+  nbridge_out[i] = carried[i] = 0.0;
+  selftag[i] = 0;    // new: its ID is taken when first seen, not followed as a renumbering
   // and no liquid: fix property/atom of 2021 leaves a new atom the d_liquid of
   // whichever atom held the slot before, which would create liquid from nothing.
   // Liquid given to new atoms afterwards (set, fix capillary/wet) is kept.
@@ -173,23 +215,51 @@ void FixCapillaryBridge::set_arrays(int i)
   if (k >= 0 && flag == 1 && cols == 0) atom->dvector[k][i] = 0.0;
 }
 
-void FixCapillaryBridge::copy_arrays(int i, int j, int /*delflag*/)
+// delflag = 1: slot j is closed.  Its atom either left for another rank (it was
+// packed for the exchange just before) or was deleted (delete_atoms, fix
+// evaporate, ...): then its liquid leaves the system and is counted as removed.
+void FixCapillaryBridge::copy_arrays(int i, int j, int delflag)
 {
+  if (delflag && !leaving[j]) vremoved_local += carried[j];
   nbridge[j] = nbridge[i];
   nbridge_out[j] = nbridge_out[i];
+  carried[j] = carried[i];
+  selftag[j] = selftag[i];
+  leaving[j] = leaving[i];
   for (int m = 0; m < nbridge[i]; m++) {
     partner[j][m] = partner[i][m];
     volume[j][m] = volume[i][m];
+    share[j][m] = share[i][m];
   }
+}
+
+// an atom packed for the exchange beyond a non-periodic boundary is dropped by
+// LAMMPS (lost atoms): its liquid is removed with it
+bool FixCapillaryBridge::outside_box(int i) const
+{
+  const double *x = atom->x[i];
+  for (int d = 0; d < 3; d++) {
+    if (domain->periodicity[d]) continue;
+    // the exchange of a triclinic box works in lamda coordinates
+    const double lo = domain->triclinic ? 0.0 : domain->boxlo[d];
+    const double hi = domain->triclinic ? 1.0 : domain->boxhi[d];
+    if (x[d] < lo || x[d] >= hi) return true;
+  }
+  return false;
 }
 
 int FixCapillaryBridge::pack_exchange(int i, double *buf)
 {
+  leaving[i] = 1;
+  if (outside_box(i)) vremoved_local += carried[i];
   int n = 0;
   buf[n++] = nbridge[i];
+  buf[n++] = carried[i];
+  buf[n++] = ubuf(selftag[i]).d;
   for (int m = 0; m < nbridge[i]; m++) {
     buf[n++] = ubuf(partner[i][m]).d;
     buf[n++] = volume[i][m];
+    buf[n++] = share[i][m];
   }
   return n;
 }
@@ -199,38 +269,51 @@ int FixCapillaryBridge::unpack_exchange(int nlocal, double *buf)
   int n = 0;
   nbridge[nlocal] = static_cast<int>(buf[n++]);
   nbridge_out[nlocal] = nbridge[nlocal];
+  carried[nlocal] = buf[n++];
+  selftag[nlocal] = (tagint) ubuf(buf[n++]).i;
+  leaving[nlocal] = 0;
   for (int m = 0; m < nbridge[nlocal]; m++) {
     partner[nlocal][m] = (tagint) ubuf(buf[n++]).i;
     volume[nlocal][m] = buf[n++];
+    share[nlocal][m] = buf[n++];
   }
   return n;
 }
 
 /* ---------------------------------------------------------------------- */
 
+// called on every rank (Modify::write_restart): the removed liquid is summed here
 void FixCapillaryBridge::write_restart(FILE *fp)
 {
-  double list[6] = {(double) nformed, (double) nruptured, (double) ndrained,
-                    vdrained, (double) initialised, (double) maxbridge};
+  const double removed = removed_liquid();
+  // maxbridge is stored negated: the mark of this layout of 8 values (older files
+  // hold 6, with maxbridge positive)
+  double list[8] = {(double) nformed, (double) nruptured, (double) ndrained,
+                    vdrained,         (double) initialised, -(double) maxbridge,
+                    removed,          (double) nended};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 6, fp);
+    fwrite(list, sizeof(double), 8, fp);
   }
 }
 
 void FixCapillaryBridge::restart(char *buf)
 {
   auto list = (double *) buf;
+  const int n = (list[5] < 0.0) ? 8 : 6;
   nformed = (bigint) list[0];
   nruptured = (bigint) list[1];
   ndrained = (bigint) list[2];
   vdrained = list[3];
   initialised = static_cast<int>(list[4]);
-  if (static_cast<int>(list[5]) > maxbridge)
+  // the global removed liquid is kept on rank 0 (files of older versions have none)
+  vremoved_local = (n >= 8 && comm->me == 0) ? list[6] : 0.0;
+  nended = (n >= 8) ? (bigint) list[7] : 0;
+  const int mb = static_cast<int>(fabs(list[5]));
+  if (mb > maxbridge)
     error->all(FLERR, "pair granular/capillary: restart has maxbridge {} > {}; "
-               "use pair_style granular/capillary maxbridge {}",
-               static_cast<int>(list[5]), maxbridge, static_cast<int>(list[5]));
+               "use pair_style granular/capillary maxbridge {}", mb, maxbridge, mb);
 }
 
 int FixCapillaryBridge::pack_restart(int i, double *buf)
@@ -241,6 +324,7 @@ int FixCapillaryBridge::pack_restart(int i, double *buf)
   for (int m = 0; m < nbridge[i]; m++) {
     buf[n++] = ubuf(partner[i][m]).d;
     buf[n++] = volume[i][m];
+    buf[n++] = share[i][m];
   }
   buf[0] = n;
   return n;
@@ -252,25 +336,32 @@ void FixCapillaryBridge::unpack_restart(int nlocal, int nth)
   int n = 0;
   for (int k = 0; k < nth; k++) n += static_cast<int>(extra[nlocal][n]);
   n++;
+  const int size = static_cast<int>(extra[nlocal][n - 1]);
   nbridge[nlocal] = static_cast<int>(extra[nlocal][n++]);
   if (nbridge[nlocal] > maxbridge)
     error->one(FLERR, "pair granular/capillary: restart atom has {} bridges > maxbridge {}",
                nbridge[nlocal], maxbridge);
+  // files of older versions store no shares (2 values per bridge): the pair
+  // fills them at setup (a share < 0 means unknown)
+  const int per = (size == 2 + 2 * nbridge[nlocal]) ? 2 : 3;
   for (int m = 0; m < nbridge[nlocal]; m++) {
     partner[nlocal][m] = (tagint) ubuf(extra[nlocal][n++]).i;
     volume[nlocal][m] = extra[nlocal][n++];
+    share[nlocal][m] = (per == 3) ? extra[nlocal][n++] : -1.0;
   }
   nbridge_out[nlocal] = nbridge[nlocal];
+  selftag[nlocal] = atom->tag[nlocal];
+  leaving[nlocal] = 0;
 }
 
 int FixCapillaryBridge::size_restart(int i)
 {
-  return 2 + 2 * nbridge[i];
+  return 2 + 3 * nbridge[i];
 }
 
 int FixCapillaryBridge::maxsize_restart()
 {
-  return 2 + 2 * maxbridge;
+  return 2 + 3 * maxbridge;
 }
 
 /* ----------------------------------------------------------------------
@@ -281,8 +372,12 @@ int FixCapillaryBridge::maxsize_restart()
 int FixCapillaryBridge::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
                                           int * /*pbc*/)
 {
-  const double *liq = atom->dvector[liquid_index];
   int m = 0;
+  if (comm_selftag) {
+    for (int k = 0; k < n; k++) buf[m++] = ubuf(selftag[list[k]]).d;
+    return m;
+  }
+  const double *liq = atom->dvector[liquid_index];
   for (int k = 0; k < n; k++) {
     const int j = list[k];
     buf[m++] = liq[j];
@@ -293,8 +388,12 @@ int FixCapillaryBridge::pack_forward_comm(int n, int *list, double *buf, int /*p
 
 void FixCapillaryBridge::unpack_forward_comm(int n, int first, double *buf)
 {
-  double *liq = atom->dvector[liquid_index];
   int m = 0;
+  if (comm_selftag) {
+    for (int i = first; i < first + n; i++) selftag[i] = (tagint) ubuf(buf[m++]).i;
+    return;
+  }
+  double *liq = atom->dvector[liquid_index];
   for (int i = first; i < first + n; i++) {
     liq[i] = buf[m++];
     nbridge[i] = static_cast<int>(buf[m++]);
@@ -306,5 +405,6 @@ void FixCapillaryBridge::unpack_forward_comm(int n, int first, double *buf)
 double FixCapillaryBridge::memory_usage()
 {
   const double nmax = atom->nmax;
-  return nmax * (sizeof(int) + sizeof(double) + maxbridge * (sizeof(tagint) + sizeof(double)));
+  return nmax * (2 * sizeof(int) + 2 * sizeof(double) + sizeof(tagint) +
+                 maxbridge * (sizeof(tagint) + 2 * sizeof(double)));
 }

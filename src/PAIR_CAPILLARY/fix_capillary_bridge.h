@@ -35,16 +35,24 @@ class FixCapillaryBridge : public Fix {
   int *nbridge;         // number of bridges of each atom (ghosts: via forward comm)
   tagint **partner;     // partner atom ID of each bridge
   double **volume;      // liquid volume of each bridge
+  double **share;       // the part of it this atom paid (returned to it if the partner goes)
+  // per-atom liquid bookkeeping (owned atoms; move with the atoms)
+  double *carried;      // free liquid + own shares: what leaves with the atom if it is removed
+  tagint *selftag;      // the atom's ID when last seen, to follow renumbering (0 = new atom)
 
   // global state, identical on every rank; written to restart
   bigint nformed, nruptured, ndrained;    // cumulative bridge events
+  bigint nended;                          // bridges ended because the partner was removed
   double vdrained;                        // liquid removed from the system by drainage
   int initialised;                        // 1 once the initial distribution was made
   int liquid_index;                       // index of d_liquid in atom->dvector (set by pair)
+  double vremoved_local;                  // liquid of atoms removed on this rank (not global)
 
-  int add_bridge(int i, tagint jtag, double v);       // 0 if full
-  int remove_bridge(int i, tagint jtag, double &v);   // 0 if absent
-  int find_bridge(int i, tagint jtag) const;          // slot or -1
+  int add_bridge(int i, tagint jtag, double v, double s);    // 0 if full
+  int remove_bridge(int i, tagint jtag, double &v);          // 0 if absent
+  int find_bridge(int i, tagint jtag) const;                 // slot or -1
+  double removed_liquid();    // liquid removed with atoms, all ranks (collective)
+  void sync_carried();        // carried = free + own shares, for every owned atom
 
   void update_output();    // copy counts into vector_atom
 
@@ -64,9 +72,13 @@ class FixCapillaryBridge : public Fix {
   double compute_vector(int) override;
   double memory_usage() override;
 
+  int comm_selftag;    // 1: forward comm sends selftag instead of liquid and counts
+
  private:
   double *nbridge_out;    // per-atom output (a double copy of nbridge)
+  int *leaving;           // 1 between pack_exchange() and the copy that closes the slot
   int nmax_grown;         // size of the per-atom arrays
+  bool outside_box(int i) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -745,10 +745,98 @@ void PairGranularCapillary::setup_liquid()
     liquid_active = 0;
     return;
   }
+  follow_renumbering();
+  fill_shares();
   if (!fixb->initialised) {
     initial_bridges();
     fixb->initialised = 1;
   }
+  fixb->sync_carried();
+}
+
+/* ----------------------------------------------------------------------
+   atom IDs renumbered since the last run (delete_atoms compress yes,
+   reset_atom_ids, ...): each atom remembers its previous ID (selftag), the
+   ghosts get theirs by forward comm, and every bridge record is translated
+   from the partner's old ID to its new one.  A partner whose old ID is not
+   found was removed.  Collective; costs one reduction when nothing changed.
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::follow_renumbering()
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  int mine = 0, any;
+  for (int i = 0; i < nlocal; i++) {
+    if (fixb->selftag[i] == 0) fixb->selftag[i] = tag[i];    // new atom: nothing to follow
+    else if (fixb->selftag[i] != tag[i]) mine = 1;
+  }
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) return;
+
+  fixb->comm_selftag = 1;
+  CapillaryCompat::forward_comm(comm, fixb);
+  fixb->comm_selftag = 0;
+  const int nall = nlocal + atom->nghost;
+  std::unordered_map<tagint, int> old;
+  for (int j = 0; j < nall; j++)
+    if (fixb->selftag[j] > 0) old.emplace(fixb->selftag[j], j);
+  double *liq = atom->dvector[liquid_index];
+  bigint ended = 0;
+  for (int i = 0; i < nlocal; i++) {
+    for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
+      auto it = old.find(fixb->partner[i][m]);
+      if (it != old.end()) {
+        fixb->partner[i][m] = tag[it->second];
+      } else {
+        liq[i] += fixb->share[i][m];
+        double v;
+        fixb->remove_bridge(i, fixb->partner[i][m], v);
+        ended++;
+      }
+    }
+  }
+  for (int i = 0; i < nlocal; i++) fixb->selftag[i] = tag[i];
+  bigint all;
+  MPI_Allreduce(&ended, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  fixb->nended += all;
+  fixb->update_output();
+  map_stamp = -1;
+  if (comm->me == 0)
+    utils::logmesg(lmp, "pair granular/capillary: atom IDs were renumbered; bridges follow their "
+                   "atoms ({} ended with a removed partner)\n", all);
+}
+
+/* ----------------------------------------------------------------------
+   bridges read from restart files of older versions carry no share: the
+   share is what the atom paid at formation, V R_i / (R_i + R_j)
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::fill_shares()
+{
+  int mine = 0, any;
+  for (int i = 0; i < atom->nlocal && !mine; i++)
+    for (int m = 0; m < fixb->nbridge[i]; m++)
+      if (fixb->share[i][m] < 0.0) mine = 1;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) return;
+  refresh_partner_map();
+  int missing = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < fixb->nbridge[i]; m++) {
+      if (fixb->share[i][m] >= 0.0) continue;
+      const int j = closest_partner(i, fixb->partner[i][m]);
+      if (j < 0) {
+        missing = 1;
+        continue;
+      }
+      fixb->share[i][m] = Capillary::liquid_share(fixb->volume[i][m], atom->radius[i],
+                                                  atom->radius[j]);
+    }
+  MPI_Allreduce(MPI_IN_PLACE, &missing, 1, MPI_INT, MPI_MAX, world);
+  if (missing)
+    error->all(FLERR, "pair granular/capillary: a bridge of the restart file has no partner "
+               "among the ghost atoms; increase the ghost cutoff (comm_modify cutoff)");
 }
 
 /* ----------------------------------------------------------------------
@@ -858,6 +946,7 @@ void PairGranularCapillary::bridge_events()
   double **vel = atom->v;
   std::vector<double> rupt, cand;
   int missing = 0;
+  missing_tags.clear();
   nonfinite = {0, 0};
   for (int i = 0; i < nlocal; i++) {
     for (int m = 0; m < fixb->nbridge[i]; m++) {
@@ -865,6 +954,7 @@ void PairGranularCapillary::bridge_events()
       const int j = closest_partner(i, jt);
       if (j < 0) {
         missing = 1;
+        missing_tags.push_back(jt);
         continue;
       }
       if (jt < tag[i]) continue;
@@ -937,9 +1027,7 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
                "stiffness, or a non-finite value set by the input)", all[0], all[1],
                update->ntimestep);
   }
-  if (tot[2])
-    error->all(FLERR, "pair granular/capillary: a bridge partner is not among the ghost "
-               "atoms of its atom's rank; increase the ghost cutoff (comm_modify cutoff)");
+  if (tot[2]) end_bridges_of_removed_atoms();
   if (tot[0] == 0 && tot[1] == 0) {
     fixb->update_output();
     return;
@@ -1023,11 +1111,11 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
   for (size_t k = 0; k < formed.size(); k++) {
     const Event &e = formed[k];
     if (own[k].first >= 0) {
-      fixb->add_bridge(own[k].first, e.hi, e.v);
+      fixb->add_bridge(own[k].first, e.hi, e.v, e.share_lo);
       liq[own[k].first] -= e.share_lo;
     }
     if (own[k].second >= 0) {
-      fixb->add_bridge(own[k].second, e.lo, e.v);
+      fixb->add_bridge(own[k].second, e.lo, e.v, e.share_hi);
       liq[own[k].second] -= e.share_hi;
     }
   }
@@ -1038,6 +1126,63 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
   // lubrication bound of a pair uses both atoms' counts, and each side of a bridge
   // evaluates it, so both must read the same numbers (Newton's third law)
   CapillaryCompat::forward_comm(comm, fixb);
+}
+
+/* ----------------------------------------------------------------------
+   some bridge partners are not among the ghosts.  A partner that no rank owns
+   was removed (delete_atoms, fix evaporate, lost through a boundary): its
+   bridges end on the survivors' side, each survivor takes back the share it
+   paid, and the removed atom's own liquid was counted when it left.  A
+   partner that exists but is not a ghost means the ghost cut-off is short.
+   Collective; runs only on steps with such bridges.  The missing IDs are
+   gathered to every rank: their number is that of the bridges of the atoms
+   removed since the last step.
+------------------------------------------------------------------------- */
+
+void PairGranularCapillary::end_bridges_of_removed_atoms()
+{
+  std::sort(missing_tags.begin(), missing_tags.end());
+  missing_tags.erase(std::unique(missing_tags.begin(), missing_tags.end()), missing_tags.end());
+  const int nprocs = comm->nprocs;
+  int n = (int) missing_tags.size();
+  std::vector<int> counts(nprocs), displs(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<tagint> all(displs[nprocs - 1] + counts[nprocs - 1]);
+  MPI_Allgatherv(missing_tags.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(),
+                 displs.data(), MPI_LMP_TAGINT, world);
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  // does any rank own it?  (a scan of the owned atoms: no atom map needed)
+  std::vector<int> owned(all.size(), 0);
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    auto it = std::lower_bound(all.begin(), all.end(), atom->tag[i]);
+    if (it != all.end() && *it == atom->tag[i]) owned[it - all.begin()] = 1;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, owned.data(), (int) owned.size(), MPI_INT, MPI_MAX, world);
+  for (size_t k = 0; k < all.size(); k++)
+    if (owned[k])
+      error->all(FLERR, "pair granular/capillary: atom {}, a bridge partner, is not among the "
+                 "ghost atoms of its partner's rank; increase the ghost cutoff (comm_modify "
+                 "cutoff)", all[k]);
+  double *liq = atom->dvector[liquid_index];
+  bigint ended = 0;
+  for (int i = 0; i < nlocal; i++)
+    for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
+      const tagint jt = fixb->partner[i][m];
+      if (!std::binary_search(all.begin(), all.end(), jt)) continue;
+      liq[i] += fixb->share[i][m];
+      double v;
+      fixb->remove_bridge(i, jt, v);
+      ended++;
+    }
+  MPI_Allreduce(MPI_IN_PLACE, &ended, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  fixb->nended += ended;
+  fixb->update_output();
+  // the survivors' liquid changed: ghosts and the partner map see it
+  map_stamp = -1;
+  refresh_partner_map();
 }
 
 /* ----------------------------------------------------------------------
@@ -1170,6 +1315,7 @@ double PairGranularCapillary::drain_atoms(const std::vector<tagint> &tags)
       const tagint jt = fixb->partner[i][m];
       if (!self && !drained(jt)) continue;
       double v;
+      fixb->carried[i] -= fixb->share[i][m];    // the partner's share is drained too
       fixb->remove_bridge(i, jt, v);
       // the bridge's liquid is counted once, by its lower-ID atom
       if (tag[i] < jt) {
@@ -1180,6 +1326,7 @@ double PairGranularCapillary::drain_atoms(const std::vector<tagint> &tags)
     if (self) {
       one[0] += liq[i];
       liq[i] = 0.0;
+      fixb->carried[i] = 0.0;
     }
   }
   double all[2];

@@ -107,6 +107,10 @@ class PairGranularCapillary : public PairGranular {
   void bridge_normal_force(int i, int j, double vb, double r, double &fc, double &fl) const;
   void stability_warning();
   void check_reach(double reach, int i, int j);
+  void follow_renumbering();
+  void fill_shares();
+  void end_bridges_of_removed_atoms();
+  std::vector<tagint> missing_tags;    // this step's bridge partners not found among the ghosts
   double strict_number(const char *s, const char *cmd, const char *what);
   double cutmax_seen = 0.0;
   std::pair<tagint, tagint> nonfinite;    // lowest-ID bridge with a non-finite gap or velocity

@@ -228,5 +228,84 @@ class CommMulti(ct.DeckTest):
         self.assertIn("comm_modify cutoff/multi * 0.0022", err)
 
 
+REMOVAL_STATS = STATS + ('variable vrem equal f_CAPILLARY_BRIDGES[9]\n'
+                         'variable nend equal f_CAPILLARY_BRIDGES[10]\n')
+RPRINT = 'print "CAP r ${nb} ${nf} ${nr} $(v_tot:%.17g) $(v_vrem:%.17g) ${nend}"\n'
+
+
+class RemovedAtoms(ct.DeckTest):
+    """Every atom of the cloud starts with 4 V and never gains or loses liquid but
+    through its bridges, so an atom removed at any time takes exactly 4 V with it:
+    free + bridges + removed stays 100 x 4 V, and the survivors' bridges to it end."""
+
+    TOTAL = 100 * 4 * tc.V
+
+    def deck(self, removal, steps=300):
+        dump = ("write_dump all custom {name}.dump id f_CAPILLARY_BRIDGES d_liquid "
+                "modify sort id\n")
+        return tc.cloud(body=REMOVAL_STATS + "compute br all capillary/bridges\n" + "run 300\n" +
+                        RPRINT + dump.format(name="before") + removal +
+                        "dump bl all local 50 bridges.local c_br[1] c_br[2]\n" +
+                        f"run {steps}\n" + RPRINT + dump.format(name="after"))
+
+    def check_removed(self, out, wd, n_removed, ids):
+        (b, a) = ct.values(out, "r")
+        _, before = ct.read_dump(os.path.join(wd, "before.dump"))
+        nb_removed = sum(before[i][0] for i in ids)
+        self.assertGreater(nb_removed, 0, "the removed atoms had no bridge: vacuous")
+        self.assertRel(b[3], self.TOTAL, 1e-13)
+        self.assertRel(a[3], self.TOTAL, 1e-13, "free + bridges + removed")
+        self.assertRel(a[4], n_removed * 4 * tc.V, 1e-12, "liquid removed with the atoms")
+        self.assertEqual(a[5], nb_removed, "bridges ended on the survivors' side")
+        return before
+
+    def test_delete_atoms_compress_no_and_yes(self):
+        ids = (5, 37)
+        runs = {}
+        for compress in ("no", "yes"):
+            for nprocs in (1, 2):
+                with self.subTest(compress=compress, nprocs=nprocs):
+                    removal = (f"group gone id {ids[0]} {ids[1]}\n"
+                               f"delete_atoms group gone compress {compress}\n")
+                    out, wd = ct.run(self.deck(removal), nprocs=nprocs,
+                                     extra_files={"cloud.data": tc.cloud_data()})
+                    self.check_removed(out, wd, 2, ids)
+                    runs[compress, nprocs] = ct.values(out, "r")
+        # the survivors and their bridges are the same whether or not IDs were compressed
+        self.assertEqual(runs["no", 1][1][:3], runs["yes", 1][1][:3])
+        self.assertEqual(runs["no", 1], runs["no", 2])
+
+    def test_fix_evaporate(self):
+        removal = ("region everywhere block INF INF INF INF INF INF\n"
+                   "fix evap all evaporate 50 1 everywhere 4567\n")
+        out, wd = ct.run(self.deck(removal), extra_files={"cloud.data": tc.cloud_data()})
+        (b, a) = ct.values(out, "r")
+        _, after = ct.read_dump(os.path.join(wd, "after.dump"))
+        n_removed = 100 - len(after)
+        self.assertEqual(n_removed, 6)
+        self.assertRel(a[3], self.TOTAL, 1e-13, "free + bridges + removed")
+        self.assertRel(a[4], n_removed * 4 * tc.V, 1e-12)
+        # no bridge of a survivor points at an atom that is gone
+        rows = open(os.path.join(wd, "bridges.local")).read().splitlines()
+        k = max(i for i, r in enumerate(rows) if r.startswith("ITEM: ENTRIES"))    # last snapshot
+        pairs = [tuple(int(float(x)) for x in r.split()[:2]) for r in rows[k + 1:]]
+        self.assertEqual(len(pairs), a[0])
+        for p in pairs:
+            self.assertIn(p[0], after)
+            self.assertIn(p[1], after)
+
+    def test_lost_through_a_boundary(self):
+        # z open (f), the cloud drifts down through it; LAMMPS drops the atoms that leave
+        deck = self.deck("velocity all set NULL NULL -8 sum yes\nthermo_modify lost ignore\n",
+                         steps=400).replace("boundary p p p", "boundary p p f")
+        out, wd = ct.run(deck, extra_files={"cloud.data": tc.cloud_data()})
+        (b, a) = ct.values(out, "r")
+        _, after = ct.read_dump(os.path.join(wd, "after.dump"))
+        n_removed = 100 - len(after)
+        self.assertGreater(n_removed, 5)
+        self.assertRel(a[3], self.TOTAL, 1e-13, "free + bridges + removed")
+        self.assertRel(a[4], n_removed * 4 * tc.V, 1e-12)
+
+
 if __name__ == "__main__":
     unittest.main()
