@@ -10,6 +10,7 @@
 #include "compute_capillary_bridges.h"
 #include "fix_agglomerate.h"
 #include "fix_capillary_bridge.h"
+#include "fix_capillary_wet.h"
 #include "pair_granular_capillary.h"
 
 using namespace LAMMPS_NS;
@@ -22,6 +23,11 @@ static Pair *pair_granular_capillary_creator(LAMMPS *lmp)
 static Fix *fix_capillary_bridge_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixCapillaryBridge(lmp, argc, argv);
+}
+
+static Fix *fix_capillary_wet_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixCapillaryWet(lmp, argc, argv);
 }
 
 static Fix *fix_agglomerate_creator(LAMMPS *lmp, int argc, char **argv)
@@ -57,6 +63,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "CAPILLARY/BRIDGE";
   plugin.info = "internal store of capillary bridges (CAPILLARY)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_capillary_bridge_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "capillary/wet";
+  plugin.info = "new atoms of a group start with free liquid (CAPILLARY)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_capillary_wet_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "fix";

@@ -5,11 +5,14 @@
 
 #include "fix_capillary_bridge.h"
 
+#include "fix_capillary_wet.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "memory.h"
+#include "modify.h"
 
 #include <cmath>
 #include <cstring>
@@ -38,7 +41,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
 
   // global vector: see compute_vector()
   vector_flag = 1;
-  size_vector = 10;
+  size_vector = 11;
   global_freq = 1;
   extvector = 0;
   // per-atom vector: number of bridges
@@ -47,7 +50,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = 1;
 
   nformed = nruptured = ndrained = nended = 0;
-  vdrained = vremoved_local = 0.0;
+  vdrained = vremoved_local = vadded_local = 0.0;
   initialised = 0;
   liquid_index = -1;
 
@@ -138,6 +141,13 @@ double FixCapillaryBridge::removed_liquid()
   return all;
 }
 
+double FixCapillaryBridge::added_liquid()
+{
+  double all = 0.0;
+  MPI_Allreduce(&vadded_local, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixCapillaryBridge::update_output()
@@ -150,7 +160,8 @@ void FixCapillaryBridge::update_output()
    global vector: 1 bridges, 2 liquid in bridges, 3 free liquid,
    4 formed, 5 ruptured, 6 drained bridges, 7 drained liquid,
    8 total liquid (bridges + free + drained + removed with atoms),
-   9 liquid removed with atoms, 10 bridges ended by the removal of a partner
+   9 liquid removed with atoms, 10 bridges ended by the removal of a partner,
+   11 liquid added with new atoms (fix capillary/wet); 8 = initial + 11
 ------------------------------------------------------------------------- */
 
 double FixCapillaryBridge::compute_vector(int n)
@@ -164,18 +175,19 @@ double FixCapillaryBridge::compute_vector(int n)
 
   const int nlocal = atom->nlocal;
   const double *liq = (liquid_index >= 0) ? atom->dvector[liquid_index] : nullptr;
-  double one[4] = {0.0, 0.0, 0.0, vremoved_local}, all[4];
+  double one[5] = {0.0, 0.0, 0.0, vremoved_local, vadded_local}, all[5];
   for (int i = 0; i < nlocal; i++) {
     one[0] += nbridge[i];
     for (int m = 0; m < nbridge[i]; m++) one[1] += volume[i][m];
     if (liq) one[2] += liq[i];
   }
-  MPI_Allreduce(one, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(one, all, 5, MPI_DOUBLE, MPI_SUM, world);
   // each bridge is stored on both of its atoms
   all[0] *= 0.5;
   all[1] *= 0.5;
   if (n < 3) return all[n];
   if (n == 8) return all[3];
+  if (n == 10) return all[4];
   return all[1] + all[2] + vdrained + all[3];
 }
 
@@ -212,7 +224,17 @@ void FixCapillaryBridge::set_arrays(int i)
   // Liquid given to new atoms afterwards (set, fix capillary/wet) is kept.
   int flag, cols;
   const int k = atom->find_custom("liquid", flag, cols);
-  if (k >= 0 && flag == 1 && cols == 0) atom->dvector[k][i] = 0.0;
+  if (k < 0 || flag != 1 || cols != 0) return;
+  atom->dvector[k][i] = 0.0;
+  // fix capillary/wet: new atoms of its group start wet, the liquid counted as added
+  for (int f = 0; f < modify->nfix; f++) {
+    auto *wet = dynamic_cast<FixCapillaryWet *>(modify->fix[f]);
+    if (!wet || !(atom->mask[i] & wet->groupbit)) continue;
+    atom->dvector[k][i] = wet->vliquid;
+    carried[i] = wet->vliquid;
+    vadded_local += wet->vliquid;
+    break;
+  }
 }
 
 // delflag = 1: slot j is closed.  Its atom either left for another rank (it was
@@ -285,23 +307,23 @@ int FixCapillaryBridge::unpack_exchange(int nlocal, double *buf)
 // called on every rank (Modify::write_restart): the removed liquid is summed here
 void FixCapillaryBridge::write_restart(FILE *fp)
 {
-  const double removed = removed_liquid();
-  // maxbridge is stored negated: the mark of this layout of 8 values (older files
+  const double removed = removed_liquid(), added = added_liquid();
+  // maxbridge is stored negated: the mark of this layout of 9 values (older files
   // hold 6, with maxbridge positive)
-  double list[8] = {(double) nformed, (double) nruptured, (double) ndrained,
+  double list[9] = {(double) nformed, (double) nruptured, (double) ndrained,
                     vdrained,         (double) initialised, -(double) maxbridge,
-                    removed,          (double) nended};
+                    removed,          (double) nended,      added};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 8, fp);
+    fwrite(list, sizeof(double), 9, fp);
   }
 }
 
 void FixCapillaryBridge::restart(char *buf)
 {
   auto list = (double *) buf;
-  const int n = (list[5] < 0.0) ? 8 : 6;
+  const int n = (list[5] < 0.0) ? 9 : 6;
   nformed = (bigint) list[0];
   nruptured = (bigint) list[1];
   ndrained = (bigint) list[2];
@@ -309,6 +331,7 @@ void FixCapillaryBridge::restart(char *buf)
   initialised = static_cast<int>(list[4]);
   // the global removed liquid is kept on rank 0 (files of older versions have none)
   vremoved_local = (n >= 8 && comm->me == 0) ? list[6] : 0.0;
+  vadded_local = (n >= 9 && comm->me == 0) ? list[8] : 0.0;
   nended = (n >= 8) ? (bigint) list[7] : 0;
   const int mb = static_cast<int>(fabs(list[5]));
   if (mb > maxbridge)

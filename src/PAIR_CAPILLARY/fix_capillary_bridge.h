@@ -47,11 +47,13 @@ class FixCapillaryBridge : public Fix {
   int initialised;                        // 1 once the initial distribution was made
   int liquid_index;                       // index of d_liquid in atom->dvector (set by pair)
   double vremoved_local;                  // liquid of atoms removed on this rank (not global)
+  double vadded_local;                    // liquid given to new atoms on this rank
 
   int add_bridge(int i, tagint jtag, double v, double s);    // 0 if full
   int remove_bridge(int i, tagint jtag, double &v);          // 0 if absent
   int find_bridge(int i, tagint jtag) const;                 // slot or -1
   double removed_liquid();    // liquid removed with atoms, all ranks (collective)
+  double added_liquid();      // liquid given to new atoms, all ranks (collective)
   void sync_carried();        // carried = free + own shares, for every owned atom
 
   void update_output();    // copy counts into vector_atom

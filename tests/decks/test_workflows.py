@@ -307,5 +307,84 @@ class RemovedAtoms(ct.DeckTest):
         self.assertRel(a[4], n_removed * 4 * tc.V, 1e-12)
 
 
+POUR = """
+units si
+atom_style sphere
+atom_modify map array
+boundary p p f
+comm_modify vel yes
+region box block 0 3.2e-3 0 3.2e-3 0 0.012 units box
+create_box 1 box
+lattice sc 8.0e-4
+region bedr block 0 3.99 0 3.99 0 1.99
+create_atoms 1 region bedr
+group bed type 1
+set group bed diameter 8e-4 density 2600
+fix liq all property/atom d_liquid ghost yes
+set group bed d_liquid 1e-10
+neighbor 1e-4 bin
+pair_style granular/capillary
+pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity &
+   capillary 0.073 0 volume 2e-11
+timestep 2e-7
+fix grav all gravity 9.81 vector 0 0 -1
+group drysp empty
+group wetsp empty
+region slab block 0 3.2e-3 0 3.2e-3 5e-3 1.1e-2 units box
+fix pdry drysp pour 8 1 4821 region slab diam one 8e-4 dens 2600 2600 vel 0 0 0 0 -1.0
+fix pwet wetsp pour 8 1 9173 region slab diam one 8e-4 dens 2600 2600 vel 0 0 0 0 -1.0
+fix wet wetsp capillary/wet 3e-11
+fix nvefall drysp nve/sphere
+fix nvewet wetsp nve/sphere
+variable nb equal f_CAPILLARY_BRIDGES[1]
+variable tot equal f_CAPILLARY_BRIDGES[8]
+variable added equal f_CAPILLARY_BRIDGES[11]
+variable ndry equal count(drysp)
+variable nwet equal count(wetsp)
+thermo_style custom step atoms v_nb
+run 0
+print "CAP i ${nb} $(v_tot:%.17g)"
+dump d all custom 2000 pour.dump id type x y z d_liquid f_CAPILLARY_BRIDGES
+dump_modify d format float %.17g sort id
+fix pr all print 2000 "CAP p $(step) ${ndry} ${nwet} ${nb} $(v_tot:%.17g) $(v_added:%.17g)" screen yes
+run 40000
+"""
+
+
+class PouredSpheres(ct.DeckTest):
+    """Dry and wet spheres poured onto a wet bed (which holds still): new spheres carry
+    only the liquid fix capillary/wet gives them, form bridges only on contact, and the
+    liquid balance is initial + added exactly."""
+
+    def test_pour_dry_and_wet(self):
+        out, wd = ct.run(ct.header() + POUR)
+        nb0, tot0 = ct.values(out, "i")[0]
+        self.assertGreater(nb0, 20)
+        rows = ct.values(out, "p")
+        self.assertEqual(rows[-1][1:3], [8.0, 8.0], "not everything was poured")
+        for step, ndry, nwet, nb, tot, added in rows:
+            self.assertRel(added, nwet * 3e-11, 1e-14, "liquid added")
+            self.assertRel(tot, tot0 + added, 1e-13, "free + bridges = initial + added")
+        snaps = ct.read_dump_all(os.path.join(wd, "pour.dump"))
+        bed = set(i for i in snaps[0][1])
+        poured_bridged = 0
+        for step, d in snaps:
+            for i, (typ, x, y, z, liq, nbr) in d.items():
+                if i in bed:
+                    continue
+                touching = any(
+                    (x - a[1]) ** 2 + (y - a[2]) ** 2 + (z - a[3]) ** 2 < (8e-4 * 1.001) ** 2
+                    for j, a in d.items() if j != i)
+                if z > 2e-3 + 1e-3 and not touching:
+                    # still falling, far above the bed: no bridge yet
+                    self.assertEqual(nbr, 0.0, f"atom {i} bridged in flight at step {step}")
+                poured_bridged += nbr > 0
+        final = snaps[-1][1]
+        dry = [i for i in final if i not in bed and final[i][4] == 0.0 and final[i][5] == 0.0]
+        wet_bridged = [i for i in final if i not in bed and final[i][5] > 0]
+        self.assertGreaterEqual(len(dry), 8, "the dry spheres stay dry and unbridged")
+        self.assertGreater(len(wet_bridged), 0, "no poured wet sphere bridged on contact")
+
+
 if __name__ == "__main__":
     unittest.main()
