@@ -29,16 +29,23 @@ class NewAtoms(ct.DeckTest):
     CREATE = ("create_atoms 1 single 1e-5 1e-5 1e-5 units box\n"
               "set atom 101 diameter 1e-4 density 2600\n")
 
-    def run_pair(self, nprocs):
+    # the same sphere from a data file
+    READ = "read_data extra.data add append group added\nset atom 101 density 2600\n"
+    EXTRA = ("one more sphere\n\n1 atoms\n1 atom types\n\n0 0.0065 xlo xhi\n0 0.0065 ylo yhi\n"
+             "0 0.0052 zlo zhi\n\nAtoms # sphere\n\n1 1 1e-4 2600 1e-5 1e-5 1e-5\n")
+
+    def run_pair(self, nprocs, create):
         body = STATS + PRINT + "run 600\n"
-        ref, _ = tc.run_cloud(nprocs=nprocs, body=body + body.replace(PRINT, ""))
-        out, wd = tc.run_cloud(nprocs=nprocs, body=body + self.CREATE + body.replace(PRINT, "") +
-                               "write_dump all custom final.dump id f_CAPILLARY_BRIDGES d_liquid "
-                               "modify sort id\n")
+        files = {"cloud.data": tc.cloud_data(), "extra.data": self.EXTRA}
+        ref, _ = ct.run(tc.cloud(body=body + body.replace(PRINT, "")), nprocs=nprocs,
+                        extra_files=files)
+        out, wd = ct.run(tc.cloud(body=body + create + body.replace(PRINT, "") +
+                                  "write_dump all custom final.dump id f_CAPILLARY_BRIDGES d_liquid "
+                                  "modify sort id\n"), nprocs=nprocs, extra_files=files)
         return ref, out, wd
 
-    def check(self, nprocs):
-        ref, out, wd = self.run_pair(nprocs)
+    def check(self, nprocs, create=CREATE):
+        ref, out, wd = self.run_pair(nprocs, create)
         self.assertGreater(series(ref)[-1][2] + series(ref)[-1][1], 0, "no bridge event")
         self.assertEqual(series(out), series(ref))
         _, d = ct.read_dump(os.path.join(wd, "final.dump"))
@@ -49,6 +56,9 @@ class NewAtoms(ct.DeckTest):
 
     def test_create_atoms_two_ranks(self):
         self.check(2)
+
+    def test_read_data_add_append(self):
+        self.check(2, self.READ)
 
 
 class SortAndMaps(ct.DeckTest):
@@ -384,6 +394,21 @@ class PouredSpheres(ct.DeckTest):
         wet_bridged = [i for i in final if i not in bed and final[i][5] > 0]
         self.assertGreaterEqual(len(dry), 8, "the dry spheres stay dry and unbridged")
         self.assertGreater(len(wet_bridged), 0, "no poured wet sphere bridged on contact")
+
+
+class WetPourExample(ct.DeckTest):
+    """examples/wet-pour/in.pour runs and prints a balance that holds."""
+
+    def test_example(self):
+        src = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
+        deck = open(os.path.join(src, "examples", "wet-pour", "in.pour")).read()
+        load = "variable load index 0\n" if ct.NO_PLUGIN else f"variable plugin index {ct.PLUGIN}\n"
+        out, _ = ct.run(load + deck)
+        m = re.search(r"liquid balance: .* (\S+) = initial (\S+) \+ added (\S+)", out)
+        self.assertIsNotNone(m, out[-2000:])
+        tot, tot0, added = (float(x) for x in m.groups())
+        self.assertRel(added, 8 * 3e-11, 1e-14)
+        self.assertRel(tot, tot0 + added, 1e-13)
 
 
 if __name__ == "__main__":
