@@ -404,7 +404,7 @@ class WetPourExample(ct.DeckTest):
         deck = open(os.path.join(src, "examples", "wet-pour", "in.pour")).read()
         load = "variable load index 0\n" if ct.NO_PLUGIN else f"variable plugin index {ct.PLUGIN}\n"
         out, _ = ct.run(load + deck)
-        m = re.search(r"liquid balance: .* (\S+) = initial (\S+) \+ added (\S+)", out)
+        m = re.search(r"^liquid balance: .* (\S+) = initial (\S+) \+ added (\S+)$", out, re.M)
         self.assertIsNotNone(m, out[-2000:])
         tot, tot0, added = (float(x) for x in m.groups())
         self.assertRel(added, 8 * 3e-11, 1e-14)
