@@ -738,6 +738,13 @@ void PairGranularCapillary::setup_liquid()
     error->all(FLERR, "pair granular/capillary: atom {} has invalid d_liquid {} "
                "(must be finite and >= 0)", badall, vall);
   }
+  // each value finite is not enough: the outputs sum them (1e308 on a few atoms)
+  double sum = 0.0, sumall;
+  for (int i = 0; i < nlocal; i++) sum += liq[i];
+  MPI_Allreduce(&sum, &sumall, 1, MPI_DOUBLE, MPI_SUM, world);
+  if (!std::isfinite(sumall))
+    error->all(FLERR, "pair granular/capillary: the sum of d_liquid over all atoms is not "
+               "finite ({}); the free liquid of some atoms is far too large", sumall);
   int anywet;
   MPI_Allreduce(&wet, &anywet, 1, MPI_INT, MPI_MAX, world);
   if (!anywet) {
