@@ -411,5 +411,45 @@ class WetPourExample(ct.DeckTest):
         self.assertRel(tot, tot0 + added, 1e-13)
 
 
+class DepositAndReplicate(ct.DeckTest):
+    def test_fix_deposit_wet(self):
+        # three wet spheres deposited one by one over the bed of POUR (dry spheres removed)
+        deck = POUR.replace(
+            "fix pdry drysp pour 8 1 4821 region slab diam one 8e-4 dens 2600 2600 vel 0 0 0 0 -1.0\n"
+            "fix pwet wetsp pour 8 1 9173 region slab diam one 8e-4 dens 2600 2600 vel 0 0 0 0 -1.0\n",
+            "molecule sph sphere.mol\n"
+            "fix dep wetsp deposit 3 0 2000 5527 region slab near 9e-4 vz -1.0 -1.0 mol sph "
+            "units box\n")
+        self.assertNotEqual(deck, POUR)
+        # fix deposit gives spheres their size through a molecule template
+        mol = ("one sphere\n\n1 atoms\n\nCoords\n\n1 0 0 0\n\nTypes\n\n1 1\n\n"
+               "Diameters\n\n1 8e-4\n\nMasses\n\n1 6.97e-7\n")
+        out, _ = ct.run(ct.header() + deck, extra_files={"sphere.mol": mol})
+        nb0, tot0 = ct.values(out, "i")[0]
+        rows = ct.values(out, "p")
+        self.assertEqual(rows[-1][2], 3.0, "three deposited")
+        for step, ndry, nwet, nb, tot, added in rows:
+            self.assertRel(added, nwet * 3e-11, 1e-14)
+            self.assertRel(tot, tot0 + added, 1e-13)
+
+    def test_replicate(self):
+        # LAMMPS refuses replicate once a fix stores per-atom data (fix property/atom
+        # and the bridge store): a clean ERROR ...
+        body = "run 10\nreplicate 2 1 1\nrun 10\n"
+        out, _ = ct.run(tc.cloud(body=body), expect_error=True,
+                        extra_files={"cloud.data": tc.cloud_data()})
+        self.assertIn("ERROR: Cannot replicate with fixes that store", out)
+        # ... and replicating before those commands works: the copies get the
+        # initial bridges of their own, twice as many as the original box has
+        deck = tc.cloud(body=STATS + 'run 0\nprint "CAP n ${nb}"\n')
+        one, _ = ct.run(deck, extra_files={"cloud.data": tc.cloud_data()})
+        two, _ = ct.run(deck.replace("read_data cloud.data", "read_data cloud.data\nreplicate 2 1 1")
+                        .replace("fix liq all property/atom d_liquid ghost yes\n", "")
+                        .replace("set type 1 d_liquid", "fix liq all property/atom d_liquid ghost yes\n"
+                                 "set type 1 d_liquid"),
+                        extra_files={"cloud.data": tc.cloud_data()})
+        self.assertEqual(ct.values(two, "n")[0][0], 2 * ct.values(one, "n")[0][0])
+
+
 if __name__ == "__main__":
     unittest.main()
