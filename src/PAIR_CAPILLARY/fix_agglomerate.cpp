@@ -177,6 +177,7 @@ void FixAgglomerate::analyse()
     }
     if (!(mask[i] & groupbit)) continue;
     if (liq[i] <= 0.0 && fixb->nbridge[i] == 0) continue;
+    if (initialised && state[i] == NEW_ATOM) continue;    // never a member: not a node
     double xu[3];
     domain->unmap(x[i], image[i], xu);
     const double rec[NODE_SIZE] = {(double) tag[i], x[i][0], x[i][1], x[i][2], xu[0], xu[1],
@@ -413,11 +414,13 @@ void FixAgglomerate::grow_arrays(int nmax)
   vector_atom = inagg;
 }
 
-// an atom created during the run (create_atoms, fix pour, ...) is neither an initial
-// member nor in the agglomerate
+// an atom created after the start (create_atoms, fix pour, ...) is neither an initial
+// member nor ever in the agglomerate, wet or not (state 3); before the first analysis
+// it is an atom like any other
 void FixAgglomerate::set_arrays(int i)
 {
-  state[i] = inagg[i] = 0.0;
+  state[i] = NEW_ATOM;
+  inagg[i] = 0.0;
 }
 
 void FixAgglomerate::copy_arrays(int i, int j, int /*delflag*/)

@@ -62,7 +62,9 @@ class FixAgglomerate : public Fix {
  private:
   int drain;                     // 1: wet particles that leave lose their liquid
   class PairGranularCapillary *pair;
-  double *state;                 // per atom: 0 not wet at start, 1 initial member, 2 left
+  double *state;                 // per atom: 0 not wet at start, 1 initial member, 2 left,
+                                 // 3 created after the start (NEW_ATOM)
+  static constexpr double NEW_ATOM = 3.0;
   double *inagg;                 // per atom output: 1 in the agglomerate, else 0
   std::vector<tagint> members;   // sorted IDs of the agglomerate, same on every rank
 

@@ -451,5 +451,33 @@ class DepositAndReplicate(ct.DeckTest):
         self.assertEqual(ct.values(two, "n")[0][0], 2 * ct.values(one, "n")[0][0])
 
 
+class PouredOntoAnAgglomerate(ct.DeckTest):
+    """fix agglomerate follows the wet bed; spheres poured onto it later are never its
+    members (wet or dry, bridged to it or not) and are not drained."""
+
+    def test_new_atoms_are_not_members(self):
+        deck = POUR.replace("fix wet wetsp capillary/wet 3e-11\n",
+                            "fix wet wetsp capillary/wet 3e-11\nfix agg all agglomerate 500\n")
+        deck = deck.replace('fix pr all print 2000 "CAP p $(step)',
+                            'fix pr all print 2000 "CAP p $(step) $(f_agg[1]) $(f_agg[7])')
+        deck = deck.replace("dump d all custom 2000 pour.dump id type x y z d_liquid "
+                            "f_CAPILLARY_BRIDGES", "dump d all custom 2000 pour.dump id type x y z "
+                            "d_liquid f_CAPILLARY_BRIDGES f_agg")
+        out, wd = ct.run(ct.header() + deck)
+        nb0, tot0 = ct.values(out, "i")[0]
+        rows = ct.values(out, "p")
+        for step, nagg, nlost, ndry, nwet, nb, tot, added in rows:
+            self.assertEqual(nagg, 32.0, f"step {step}: the bed is the agglomerate")
+            self.assertEqual(nlost, 0.0)
+            self.assertRel(tot, tot0 + added, 1e-13, "nothing drained")
+        final = ct.read_dump_all(os.path.join(wd, "pour.dump"))[-1][1]
+        poured = {i: r for i, r in final.items() if i > 32}
+        self.assertEqual(len(poured), 16)
+        self.assertTrue(any(r[5] > 0 and r[4] > 0 for r in poured.values()),
+                        "no poured wet sphere bridged: the test says little")
+        for i, r in poured.items():
+            self.assertEqual(r[6], 0.0, f"poured atom {i} counted in the agglomerate")
+
+
 if __name__ == "__main__":
     unittest.main()
