@@ -290,5 +290,24 @@ print "CAP n $(f_CAPILLARY_BRIDGES[1])"
         shutil.rmtree(prefix, ignore_errors=True)
 
 
+class PinnedSourcePackage(ct.DeckTest):
+    """When the pinned Debian source package is gone, the set-up says so, lists what is
+    there and names the override; it never builds another version silently."""
+
+    def test_missing_pin_is_an_error(self):
+        cache = tempfile.mkdtemp(prefix="capcache-")
+        env = dict(os.environ, CAPILLARY_CACHE=cache, LAMMPS_VERSION="2026",
+                   LAMMPS_DEBIAN_VERSION="20991231+dfsg-9")
+        p = subprocess.run(["bash", os.path.join(SOURCE, "tools", "setup-lammps.sh")], env=env,
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        self.assertNotEqual(p.returncode, 0, p.stdout)
+        self.assertIn("lammps=20991231+dfsg-9", p.stdout)
+        self.assertIn("is not in the Sources index", p.stdout)
+        self.assertIn("LAMMPS_DEBIAN_VERSION=", p.stdout)
+        self.assertRegex(p.stdout, r"Available: .*20260704\+dfsg-2")
+        self.assertEqual(glob.glob(os.path.join(cache, "build-*")), [], "something was built")
+        shutil.rmtree(cache, ignore_errors=True)
+
+
 if __name__ == "__main__":
     unittest.main()
