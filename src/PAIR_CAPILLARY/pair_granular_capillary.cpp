@@ -237,12 +237,16 @@ void PairGranularCapillary::coeff(int narg, char **arg)
         found = 1;
         double *dst[3] = {&lg, &leta, &lth};
         for (int k = 0; k < 3; k++) {
-          if (!utils::is_double(words[k + 1])) {
+          // strtod, not std::stod: an overflow (1e400) must be an ERROR, not an exception
+          const char *w = words[k + 1].c_str();
+          char *end = nullptr;
+          const double v = strtod(w, &end);
+          if (!utils::is_double(words[k + 1]) || end == w || *end != '\0' || !std::isfinite(v)) {
             found = -1;
             badword = words[k + 1];
             break;
           }
-          *dst[k] = std::stod(words[k + 1]);
+          *dst[k] = v;
         }
         break;
       }

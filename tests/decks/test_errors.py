@@ -231,10 +231,19 @@ class LiquidFileErrors(ErrorCase):
                            field, extra_files={"bad.capillary": f"badliq {field} 1e-3 0\n"})
 
     def test_nan_in_liquid_file(self):
-        # extra case: std::stod reads 'nan', so the range check must catch it
+        # extra case: 'nan' parses as a number, so the finiteness check must catch it
         self.check(deck(f"capillary liquid badliq file bad.capillary volume {V}"),
                    "malformed number 'nan'", nan=True,
                    extra_files={"bad.capillary": "badliq nan 1e-3 0\n"})
+
+    def test_overflow_in_liquid_file(self):
+        # found by the fuzz suite: std::stod threw on an overflow, killing LAMMPS
+        # without an ERROR line
+        for field in ("1e400", "-1e400"):
+            with self.subTest(field=field):
+                self.check(deck(f"capillary liquid badliq file bad.capillary volume {V}"),
+                           f"malformed number '{field}'",
+                           extra_files={"bad.capillary": f"badliq 0.07 {field} 0\n"})
 
 
 class SetupErrors(ErrorCase):
