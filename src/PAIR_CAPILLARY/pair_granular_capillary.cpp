@@ -792,7 +792,6 @@ void PairGranularCapillary::follow_renumbering()
   std::unordered_map<tagint, int> old;
   for (int j = 0; j < nall; j++)
     if (fixb->selftag[j] > 0) old.emplace(fixb->selftag[j], j);
-  double *liq = atom->dvector[liquid_index];
   bigint ended = 0;
   for (int i = 0; i < nlocal; i++) {
     for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
@@ -800,9 +799,7 @@ void PairGranularCapillary::follow_renumbering()
       if (it != old.end()) {
         fixb->partner[i][m] = tag[it->second];
       } else {
-        liq[i] += fixb->share[i][m];
-        double v;
-        fixb->remove_bridge(i, fixb->partner[i][m], v);
+        end_bridge_to_removed(i, m);
         ended++;
       }
     }
@@ -1150,6 +1147,15 @@ void PairGranularCapillary::resolve_events(std::vector<double> &rupt, std::vecto
    removed since the last step.
 ------------------------------------------------------------------------- */
 
+// bridge m of local atom i ends because its partner is gone: the atom takes back the
+// share it paid (its carried liquid is unchanged: the share becomes free liquid)
+void PairGranularCapillary::end_bridge_to_removed(int i, int m)
+{
+  atom->dvector[liquid_index][i] += fixb->share[i][m];
+  double v;
+  fixb->remove_bridge(i, fixb->partner[i][m], v);
+}
+
 void PairGranularCapillary::end_bridges_of_removed_atoms()
 {
   std::sort(missing_tags.begin(), missing_tags.end());
@@ -1177,15 +1183,12 @@ void PairGranularCapillary::end_bridges_of_removed_atoms()
       error->all(FLERR, "pair granular/capillary: atom {}, a bridge partner, is not among the "
                  "ghost atoms of its partner's rank; increase the ghost cutoff (comm_modify "
                  "cutoff)", all[k]);
-  double *liq = atom->dvector[liquid_index];
   bigint ended = 0;
   for (int i = 0; i < nlocal; i++)
     for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
       const tagint jt = fixb->partner[i][m];
       if (!std::binary_search(all.begin(), all.end(), jt)) continue;
-      liq[i] += fixb->share[i][m];
-      double v;
-      fixb->remove_bridge(i, jt, v);
+      end_bridge_to_removed(i, m);
       ended++;
     }
   MPI_Allreduce(MPI_IN_PLACE, &ended, 1, MPI_LMP_BIGINT, MPI_SUM, world);

@@ -110,6 +110,7 @@ class PairGranularCapillary : public PairGranular {
   void follow_renumbering();
   void fill_shares();
   void end_bridges_of_removed_atoms();
+  void end_bridge_to_removed(int i, int m);
   std::vector<tagint> missing_tags;    // this step's bridge partners not found among the ghosts
   double strict_number(const char *s, const char *cmd, const char *what);
   double cutmax_seen = 0.0;
