@@ -725,6 +725,7 @@ void PairGranularCapillary::setup_liquid()
   const double *liq = atom->dvector[liquid_index];
   const int nlocal = atom->nlocal;
   int wet = 0;
+  double sum = 0.0;    // total free liquid, checked below
   tagint bad = MAXTAGINT, badall;
   double badval = 0.0;
   for (int i = 0; i < nlocal; i++) {
@@ -733,6 +734,7 @@ void PairGranularCapillary::setup_liquid()
       badval = liq[i];
     }
     if (liq[i] > 0.0 || fixb->nbridge[i] > 0) wet = 1;
+    sum += liq[i];
   }
   MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
   if (badall != MAXTAGINT) {
@@ -743,8 +745,7 @@ void PairGranularCapillary::setup_liquid()
                "(must be finite and >= 0)", badall, vall);
   }
   // each value finite is not enough: the outputs sum them (1e308 on a few atoms)
-  double sum = 0.0, sumall;
-  for (int i = 0; i < nlocal; i++) sum += liq[i];
+  double sumall;
   MPI_Allreduce(&sum, &sumall, 1, MPI_DOUBLE, MPI_SUM, world);
   if (!std::isfinite(sumall))
     error->all(FLERR, "pair granular/capillary: the sum of d_liquid over all atoms is not "
