@@ -19,6 +19,7 @@ Command line:  /usr/bin/python3 tools/agg_analysis.py OUTDIR [--steady 1.0] [--n
 writes OUTDIR/summary.txt, OUTDIR/profile.png, OUTDIR/measures.png.
 """
 import argparse
+import gzip
 import math
 import os
 from collections import namedtuple
@@ -29,9 +30,12 @@ Fit = namedtuple("Fit", "slope intercept slope_err intercept_err r2 n")
 
 
 def read_series(path):
-    """fix ave/time file: '# TimeStep v_a v_b ...' header line, then rows."""
+    """fix ave/time file: '# TimeStep v_a v_b ...' header line, then rows.  A sweep
+    keeps finished points compressed: PATH.gz is read when PATH is not there."""
+    if not os.path.isfile(path) and os.path.isfile(path + ".gz"):
+        path += ".gz"
     names = None
-    with open(path) as f:
+    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
         for line in f:
             if line.startswith("# TimeStep"):
                 names = [w[2:] if w.startswith(("v_", "c_", "f_")) else w

@@ -2,6 +2,7 @@
 analysis of their outputs (SPEC sections 5-7).
 
   sweep.py points DIR [--I 0.001,0.006,...] [--xi 1,2,4,8] [--max-steps N] [--strain S]
+                     [--time T] [--perturb 0,1,2] [--append] [--extra "-var kn 1e5 ..."]
       writes DIR/points.txt (one line per run: name and its deck variables, for job
       schedulers: tools/run-point.sh DIR LINE), and the same points as LAMMPS include
       files DIR/count.in and DIR/p<NN>.in for the partition deck in.sweep.
@@ -45,35 +46,80 @@ def steps_per_strain(I, dt=None):
     return D_NOMINAL * math.sqrt(RHO / SIGMA) / (I * (dt or DT))
 
 
-def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None):
+def read_points(d):
+    """The points already in DIR/points.txt: [(name, variables string)]."""
+    f = os.path.join(d, "points.txt")
+    if not os.path.isfile(f):
+        return []
+    out = []
+    for line in open(f):
+        if line.strip() and not line.startswith("#"):
+            name, _, rest = line.strip().partition(" ")
+            out.append((name, rest))
+    return out
+
+
+def point_vars(spec):
+    """The deck variables of a points.txt line as a dict ('-var NAME VALUE' pairs)."""
+    w = spec.split()
+    return {w[k + 1]: w[k + 2] for k in range(len(w) - 2) if w[k] == "-var"}
+
+
+def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None, duration=None,
+                perturbs=(0,), append=False):
+    """Write the points of a grid Is x xis into DIR.  With `duration` (s) every run lasts
+    that physical time (the study's protocol, SPEC 4) and its strain follows from I;
+    otherwise it runs to `strain`, capped at `max_steps`.  Each point runs once per seed
+    in `perturbs` (0: the prepared state as it is; k > 0: another realisation).  With
+    `append` the points are added after those already in DIR/points.txt."""
     os.makedirs(d, exist_ok=True)
     pts = []
     for xi in xis:
         for I in Is:
-            s = min(strain, max_steps / steps_per_strain(I, dt))
-            pts.append((I, xi, gamma_for(xi), s))
+            if duration:
+                s = duration / (steps_per_strain(I, dt) * (dt or DT))
+            else:
+                s = min(strain, max_steps / steps_per_strain(I, dt))
+            for k in perturbs:
+                pts.append((I, xi, gamma_for(xi), s, k))
     # the most expensive first, so that partitions taking the next free point finish
     # together
     pts.sort(key=lambda p: -p[3] * steps_per_strain(p[0], dt))
-    width = len(str(len(pts)))    # as the uloop variable's "pad" option numbers them
+    old = read_points(d) if append else []
+    specs = list(old)
+    for I, xi, g, s, k in pts:
+        out_vars = f"-var I_target {I:.6g} -var gamma_s {g:.10g} -var strain {s:.6g}"
+        if duration:
+            out_vars += f" -var duration {duration:.6g}"
+        if k:
+            out_vars += f" -var perturb {k}"
+        specs.append((None, f"{out_vars} -var bed {bed} {extra}".rstrip()))
+    width = max(2, len(str(len(specs))))   # as the uloop variable's "pad" option numbers them
+    named = []
+    for n, (name, rest) in enumerate(specs, 1):
+        new = f"p{n:0{width}d}"
+        if name is None:
+            rest = f"{rest} -var out {os.path.join(os.path.abspath(d), new)}"
+        elif name != new:
+            sys.exit(f"sweep.py: {d}/points.txt numbers its points differently ({name}); "
+                     "append to a sweep written by this version")
+        named.append((new, rest))
     with open(os.path.join(d, "points.txt"), "w") as f:
         f.write("# name  deck variables (tools/run-point.sh DIR LINE runs line LINE, 1-based,"
                 " comments not counted)\n")
-        for k, (I, xi, g, s) in enumerate(pts, 1):
-            name = f"p{k:0{width}d}"
-            out = os.path.join(os.path.abspath(d), name)
-            f.write(f"{name} -var I_target {I:.6g} -var gamma_s {g:.10g} -var strain {s:.6g} "
-                    f"-var bed {bed} -var out {out} {extra}\n".rstrip() + "\n")
+        for name, rest in named:
+            f.write(f"{name} {rest}\n")
     with open(os.path.join(d, "count.in"), "w") as f:
-        f.write(f"variable npoints equal {len(pts)}\n")
-    for k, (I, xi, g, s) in enumerate(pts, 1):
-        name = f"p{k:0{width}d}"
-        out = os.path.join(os.path.abspath(d), name)
+        f.write(f"variable npoints equal {len(named)}\n")
+    for name, rest in named:
+        v = point_vars(rest)
         with open(os.path.join(d, f"{name}.in"), "w") as f:
             # index variables survive 'clear': each point deletes and sets its own
-            f.write(f"# sweep point {name}: I = {I:g}, xi = {xi:g} (targets)\n")
-            for var, val in (("I_target", f"{I:.6g}"), ("gamma_s", f"{g:.10g}"),
-                             ("strain", f"{s:.6g}"), ("bed", bed), ("out", out), ("v", "0")):
+            f.write(f"# sweep point {name}\n")
+            v.setdefault("v", "0")
+            for var in ("duration", "perturb"):
+                v.setdefault(var, "0")
+            for var, val in v.items():
                 f.write(f"variable {var} delete\nvariable {var} index {val}\n")
     return pts
 
@@ -89,7 +135,8 @@ def dispersed(series, strain=1.0, fraction=0.5):
 def collect(d, steady=1.0):
     rows = []
     names = sorted(n for n in os.listdir(d) if n.startswith("p") and
-                   os.path.isfile(os.path.join(d, n, "series.dat")))
+                   (os.path.isfile(os.path.join(d, n, "series.dat")) or
+                    os.path.isfile(os.path.join(d, n, "series.dat.gz"))))
     for n in names:
         r = agg_analysis.analyse(os.path.join(d, n), start=steady)
         s = r["series"]
@@ -122,6 +169,11 @@ def main(argv=None):
     p.add_argument("--bed", default=None, help="prepared agg.restart (default DIR/agg.restart)")
     p.add_argument("--extra", default="", help="more deck variables for every point")
     p.add_argument("--dt", type=float, default=None, help="time step if not the study's (for the step count)")
+    p.add_argument("--time", type=float, default=None,
+                   help="physical duration of every run (s): the study's fixed-time protocol")
+    p.add_argument("--perturb", default="0",
+                   help="realisations: seeds of the perturbation, 0 = the prepared state (e.g. 1,2,3)")
+    p.add_argument("--append", action="store_true", help="add to the points already in DIR")
     a = sub.add_parser("analyse")
     a.add_argument("dir")
     a.add_argument("--results", default=None)
@@ -132,8 +184,9 @@ def main(argv=None):
         bed = args.bed or os.path.join(os.path.abspath(args.dir), "agg.restart")
         pts = make_points(args.dir, [float(x) for x in args.I.split(",")],
                           [float(x) for x in args.xi.split(",")], args.strain, args.max_steps,
-                          bed, args.extra, args.dt)
-        total = sum(s * steps_per_strain(I, args.dt) for I, _, _, s in pts)
+                          bed, args.extra, args.dt, args.time,
+                          [int(x) for x in args.perturb.split(",")], args.append)
+        total = sum(s * steps_per_strain(I, args.dt) for I, _, _, s, _ in pts)
         print(f"{len(pts)} points in {args.dir}; about {total:.3g} time steps in all")
         return
     res = args.results or os.path.join(args.dir, "results")

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Run the points of a sweep that are not finished yet, JOBS at a time (default 2), each
+# as an independent serial job (tools/run-point.sh).  Resumable: a finished point has
+# DIR/pNN/done and is skipped, so the same command continues a sweep that was stopped
+# (kill it, or run out of time) from the points file.  A finished point's series.dat is
+# compressed to series.dat.gz (what tools/sweep.py analyse reads, and what is committed).
+# Run one runner per DIR at a time.
+#   bash tools/run-sweep.sh DIR [JOBS]
+set -uo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+dir=$(cd "$1" && pwd); jobs=${2:-2}
+claims="$dir/.claims"
+rm -rf "$claims"; mkdir -p "$claims"     # claims of a runner that was stopped
+n=$(grep -vc '^#' "$dir/points.txt")
+worker() {
+  local line name
+  for line in $(seq 1 "$n"); do
+    name=$(grep -v '^#' "$dir/points.txt" | sed -n "${line}p" | cut -d' ' -f1)
+    [ -f "$dir/$name/done" ] && continue
+    mkdir "$claims/$name" 2>/dev/null || continue      # another worker has it
+    t0=$(date +%s)
+    if bash "$here/tools/run-point.sh" "$dir" "$line" > "$claims/$name/out" 2>&1; then
+      gzip -f "$dir/$name/series.dat"
+      echo "$(( $(date +%s) - t0 ))" > "$dir/$name/done"
+      echo "run-sweep: $name done in $(cat "$dir/$name/done") s"
+    else
+      echo "run-sweep: $name FAILED (see $dir/$name/screen)"; cat "$claims/$name/out"
+    fi
+  done
+}
+for _ in $(seq 1 "$jobs"); do worker & sleep 1; done
+wait
+left=0
+for name in $(grep -v '^#' "$dir/points.txt" | cut -d' ' -f1); do
+  [ -f "$dir/$name/done" ] || left=$((left + 1))
+done
+echo "run-sweep: $left of $n points not finished"
