@@ -98,8 +98,7 @@ int main(int argc, char **argv)
         nref++;
         const double ref = G * L * br.current().force;
         double fl[4];
-        fl[0] = capillary_force(gap, kap, geometric_radius(r1, r2), decay_length(V, r1, r2, 0.9),
-                                HUGE_VAL);
+        fl[0] = capillary_force(gap, kap, geometric_radius(r1, r2), decay_length(V, r1, r2, 0.9));
         fl[1] = willett_force(gap, kap, L, V);
         fl[2] = rabinovich_force(gap, G, TH, L, V);
         if (table.force(gap, r1, r2, V, G, fl[3])) fl[3] = NAN;
@@ -135,7 +134,7 @@ int main(int argc, char **argv)
         case 0:
           for (int k = 0; k < N; k++)
             acc += capillary_force(gap[k], kap, geometric_radius(ra[k], rb[k]),
-                                   decay_length(vb[k], ra[k], rb[k], 0.9), HUGE_VAL);
+                                   decay_length(vb[k], ra[k], rb[k], 0.9));
           break;
         case 1:
           for (int k = 0; k < N; k++)

@@ -31,7 +31,7 @@ int main(int argc, char **argv)
     double f = 0.0;
     int ok = 1;
     if (!strcmp(model, "richefeu"))
-      f = capillary_force(gap, kap, rg, decay_length(v, r1, r2, 0.9), HUGE_VAL);
+      f = capillary_force(gap, kap, rg, decay_length(v, r1, r2, 0.9));
     else if (!strcmp(model, "willett"))
       f = willett_force(gap, kap, rh, v);
     else if (!strcmp(model, "rabinovich"))

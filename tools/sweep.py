@@ -94,7 +94,7 @@ def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None, duration=
         if k:
             out_vars += f" -var perturb {k}"
         specs.append((None, f"{out_vars} -var bed {bed} {extra}".rstrip()))
-    width = max(2, len(str(len(specs))))   # as the uloop variable's "pad" option numbers them
+    width = len(str(len(specs)))    # as the uloop variable's "pad" option numbers them
     named = []
     for n, (name, rest) in enumerate(specs, 1):
         new = f"p{n:0{width}d}"

@@ -53,11 +53,11 @@ inline double rupture_distance(double vbridge, double theta_rad)
 
 // Magnitude of the attractive capillary force while a bridge exists
 // (Richefeu et al. 2006, eq. 1): kappa R under overlap, kappa R exp(-gap/lambda)
-// for 0 <= gap <= d_rupt, zero beyond.
-inline double capillary_force(double gap, double kap, double rgeo, double lambda, double drupt)
+// in the gap.  The bridge ends beyond d_rupt (rupture_distance): the engine judges
+// that (capillary_kernel.h bridge_ruptured), not the law.
+inline double capillary_force(double gap, double kap, double rgeo, double lambda)
 {
   if (gap <= 0.0) return kap * rgeo;
-  if (gap > drupt) return 0.0;
   return kap * rgeo * std::exp(-gap / lambda);
 }
 
@@ -71,10 +71,6 @@ inline double lubrication_coeff(double gap, double eta, double rgeo, double delt
   return 1.5 * PI * rgeo * rgeo * eta / h;
 }
 
-inline double lubrication_force(double gap, double vn, double eta, double rgeo, double delta0)
-{
-  return lubrication_coeff(gap, eta, rgeo, delta0) * vn;
-}
 
 // Bound on the lubrication dashpot coefficient that keeps its explicit update
 // stable and non-reversing (CAPILLARY's treatment of stiff lubrication, see the

@@ -11,8 +11,7 @@
      - the force is not cut off at rupture here: the pair style keeps a bridge
        until gap > d_rupt = (1 + theta/2) V^(1/3) (Lian et al. 1993,
        capillary_law.h rupture_distance) for every law, so that a bridge lives
-       over the same gaps whichever law gives its force.  The *_cut variants
-       return 0 beyond d_rupt for callers that want the whole law.
+       over the same gaps whichever law gives its force.
      - unequal spheres enter through the harmonic mean radius
        R' = 2 R_i R_j / (R_i + R_j) (Derjaguin approximation), as both papers
        propose; R' = R for equal spheres.
@@ -53,17 +52,11 @@ inline double rabinovich_immersion(double gap, double rh, double vbridge)
   return 0.5 * a / (std::sqrt(h * h + a) + h);
 }
 
-// Half-filling angle alpha from the volume (Rabinovich et al. 2005):
-//   alpha^2 = (H/R) (-1 + sqrt(1 + 2V/(pi R H^2))) = 2 d_sp / R.
-inline double rabinovich_filling_angle(double gap, double rh, double vbridge)
-{
-  return std::sqrt(2.0 * rabinovich_immersion(gap, rh, vbridge) / rh);
-}
-
 // Rabinovich et al. (2005) force between two spheres with a fixed-volume bridge
 // at separation H (their total-force expression: Laplace-pressure term plus the
 // surface-tension term at the contact line),
-//   F = 2 pi gamma R cos(theta) / (1 + H/(2 d_sp)) + 2 pi gamma R sin(alpha) sin(theta + alpha).
+//   F = 2 pi gamma R cos(theta) / (1 + H/(2 d_sp)) + 2 pi gamma R sin(alpha) sin(theta + alpha),
+// alpha the half-filling angle, alpha^2 = (H/R) (-1 + sqrt(1 + 2V/(pi R H^2))) = 2 d_sp / R.
 inline double rabinovich_force(double gap, double gamma_s, double theta_rad, double rh,
                                double vbridge)
 {
@@ -73,18 +66,6 @@ inline double rabinovich_force(double gap, double gamma_s, double theta_rad, dou
   const double tpg = 2.0 * PI * gamma_s * rh;
   return tpg * std::cos(theta_rad) / (1.0 + h / (2.0 * dsp)) +
       tpg * std::sin(alpha) * std::sin(theta_rad + alpha);
-}
-
-// The same laws cut off at the Lian rupture distance (zero beyond d_rupt).
-inline double willett_force_cut(double gap, double kap, double rh, double vbridge, double drupt)
-{
-  return gap > drupt ? 0.0 : willett_force(gap, kap, rh, vbridge);
-}
-
-inline double rabinovich_force_cut(double gap, double gamma_s, double theta_rad, double rh,
-                                   double vbridge, double drupt)
-{
-  return gap > drupt ? 0.0 : rabinovich_force(gap, gamma_s, theta_rad, rh, vbridge);
 }
 
 }    // namespace Capillary

@@ -11,6 +11,7 @@
 #include "fix_agglomerate.h"
 #include "fix_capillary_bridge.h"
 #include "fix_capillary_wet.h"
+#include "pair_gran_hooke_history_capillary.h"
 #include "pair_granular_capillary.h"
 
 using namespace LAMMPS_NS;
@@ -18,6 +19,11 @@ using namespace LAMMPS_NS;
 static Pair *pair_granular_capillary_creator(LAMMPS *lmp)
 {
   return new PairGranularCapillary(lmp);
+}
+
+static Pair *pair_gran_hooke_history_capillary_creator(LAMMPS *lmp)
+{
+  return new PairGranHookeHistoryCapillary(lmp);
 }
 
 static Fix *fix_capillary_bridge_creator(LAMMPS *lmp, int argc, char **argv)
@@ -57,6 +63,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.author = "CAPILLARY developers";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_granular_capillary_creator;
   plugin.handle = handle;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "gran/hooke/history/capillary";
+  plugin.info = "gran/hooke/history contacts with capillary bridges and lubrication (CAPILLARY)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_gran_hooke_history_capillary_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "fix";

@@ -7,7 +7,8 @@
 
 #include "fix_agglomerate.h"
 #include "fix_capillary_bridge.h"
-#include "pair_granular_capillary.h"
+#include "capillary_bridge_engine.h"
+#include "pair.h"
 
 #include "atom.h"
 #include "error.h"
@@ -25,7 +26,7 @@ using namespace LAMMPS_NS;
 /* ---------------------------------------------------------------------- */
 
 ComputeAgglomerateContacts::ComputeAgglomerateContacts(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), scale(1.0), fixagg(nullptr), pair(nullptr)
+    Compute(lmp, narg, arg), scale(1.0), fixagg(nullptr), engine(nullptr)
 {
   if (narg < 4)
     error->all(FLERR, "Illegal compute agglomerate/contacts command: expected "
@@ -69,9 +70,9 @@ void ComputeAgglomerateContacts::init()
   if (!fixagg)
     error->all(FLERR, "compute agglomerate/contacts: fix '{}' is a fix {}, not a fix agglomerate",
                fix_id, modify->fix[ifix]->style);
-  pair = dynamic_cast<PairGranularCapillary *>(force->pair_match("granular/capillary", 1));
-  if (!pair)
-    error->all(FLERR, "compute agglomerate/contacts requires pair_style granular/capillary");
+  engine = BridgeEngine::find(lmp);
+  if (!engine)
+    error->all(FLERR, "compute agglomerate/contacts requires pair_style granular/capillary or gran/hooke/history/capillary");
 }
 
 /* ----------------------------------------------------------------------
@@ -84,8 +85,9 @@ void ComputeAgglomerateContacts::init()
 void ComputeAgglomerateContacts::compute_vector()
 {
   invoked_vector = update->ntimestep;
+  Pair *pair = engine->pair();
   NeighList *list = pair->list;
-  const FixCapillaryBridge *fixb = pair->bridges();
+  const FixCapillaryBridge *fixb = engine->store();
   const double *liq = atom->dvector[fixb->liquid_index];
   double **x = atom->x;
   const double *radius = atom->radius;

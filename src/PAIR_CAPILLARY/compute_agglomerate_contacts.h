@@ -33,7 +33,7 @@ class ComputeAgglomerateContacts : public Compute {
   std::string fix_id;
   double scale;    // force scale the means are divided by (1 = raw forces)
   class FixAgglomerate *fixagg;
-  class PairGranularCapillary *pair;
+  class BridgeEngine *engine;
 };
 
 }    // namespace LAMMPS_NS

@@ -6,7 +6,7 @@
 #include "compute_capillary_bridges.h"
 
 #include "fix_capillary_bridge.h"
-#include "pair_granular_capillary.h"
+#include "capillary_bridge_engine.h"
 
 #include "atom.h"
 #include "error.h"
@@ -40,9 +40,9 @@ ComputeCapillaryBridges::~ComputeCapillaryBridges()
 
 void ComputeCapillaryBridges::init()
 {
-  pair = dynamic_cast<PairGranularCapillary *>(force->pair_match("granular/capillary", 1));
+  pair = BridgeEngine::find(lmp);
   if (!pair)
-    error->all(FLERR, "compute capillary/bridges requires pair_style granular/capillary");
+    error->all(FLERR, "compute capillary/bridges requires pair_style granular/capillary or gran/hooke/history/capillary");
 }
 
 /* ----------------------------------------------------------------------
@@ -55,14 +55,14 @@ void ComputeCapillaryBridges::init()
 void ComputeCapillaryBridges::compute_local()
 {
   invoked_local = update->ntimestep;
-  const FixCapillaryBridge *fixb = pair->bridges();
+  const FixCapillaryBridge *fixb = pair->store();
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
   const int *mask = atom->mask;
 
   int n = 0;
   if (fixb && pair->liquid_on()) {
-    pair->refresh_partner_map();
+    pair->ensure_map();
     for (int pass = 0; pass < 2; pass++) {
       n = 0;
       for (int i = 0; i < nlocal; i++) {

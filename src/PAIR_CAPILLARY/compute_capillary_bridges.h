@@ -33,7 +33,7 @@ class ComputeCapillaryBridges : public Compute {
  private:
   int nmax;
   double **rows;
-  class PairGranularCapillary *pair;
+  class BridgeEngine *pair;    // the bridge engine of the pair style
 };
 
 }    // namespace LAMMPS_NS

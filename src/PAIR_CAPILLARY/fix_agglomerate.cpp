@@ -8,7 +8,7 @@
 #include "agglomerate_geometry.h"
 #include "capillary_lammps_compat.h"
 #include "fix_capillary_bridge.h"
-#include "pair_granular_capillary.h"
+#include "capillary_bridge_engine.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -122,16 +122,18 @@ void FixAgglomerate::init()
 {
   // the bridge store may be replaced when the pair initialises, so it is
   // looked up again at every init
-  pair = dynamic_cast<PairGranularCapillary *>(force->pair_match("granular/capillary", 1));
+  pair = BridgeEngine::find(lmp);
   if (!pair)
-    error->all(FLERR, "fix agglomerate requires pair_style granular/capillary (found {})",
+    error->all(FLERR, "fix agglomerate requires pair_style granular/capillary or "
+               "gran/hooke/history/capillary (found {})",
                force->pair_style ? force->pair_style : "none");
   if (!pair->has_capillary())
-    error->all(FLERR, "fix agglomerate: no pair_coeff of pair granular/capillary has the "
-                      "capillary keyword, so there are no bridges to follow");
-  if (!pair->bridges() || pair->bridges()->liquid_index < 0)
-    error->all(FLERR, "fix agglomerate: pair granular/capillary has no liquid (define "
-                      "'fix property/atom d_liquid ghost yes' and liquid pair_coeff terms)");
+    error->all(FLERR, "fix agglomerate: no pair_coeff of pair {} has the "
+                      "capillary keyword, so there are no bridges to follow", pair->style());
+  if (!pair->store() || pair->store()->liquid_index < 0)
+    error->all(FLERR, "fix agglomerate: pair {} has no liquid (define "
+                      "'fix property/atom d_liquid ghost yes' and liquid pair_coeff terms)",
+               pair->style());
 }
 
 /* ---------------------------------------------------------------------- */
@@ -155,7 +157,7 @@ void FixAgglomerate::end_of_step()
 
 void FixAgglomerate::analyse()
 {
-  FixCapillaryBridge *fixb = pair->bridges();
+  FixCapillaryBridge *fixb = pair->store();
   const double *liq = atom->dvector[fixb->liquid_index];
   const int nlocal = atom->nlocal;
   const int *mask = atom->mask;

@@ -51,7 +51,6 @@ class FixAgglomerate : public Fix {
   // for compute agglomerate/contacts: membership by atom ID, valid for
   // owned and ghost atoms alike (the member list is global)
   bool is_member(tagint t) const;
-  bigint analysed_at() const { return last_analysis; }
 
   // indices of the global vector (0-based here, 1-based in f_ID[k])
   enum {
@@ -61,7 +60,7 @@ class FixAgglomerate : public Fix {
 
  private:
   int drain;                     // 1: wet particles that leave lose their liquid
-  class PairGranularCapillary *pair;
+  class BridgeEngine *pair;    // the bridge engine of the pair style
   double *state;                 // per atom: 0 not wet at start, 1 initial member, 2 left,
                                  // 3 created after the start (NEW_ATOM)
   static constexpr double NEW_ATOM = 3.0;

@@ -84,13 +84,6 @@ int FixCapillaryBridge::setmask()
 
 /* ---------------------------------------------------------------------- */
 
-int FixCapillaryBridge::find_bridge(int i, tagint jtag) const
-{
-  for (int m = 0; m < nbridge[i]; m++)
-    if (partner[i][m] == jtag) return m;
-  return -1;
-}
-
 int FixCapillaryBridge::add_bridge(int i, tagint jtag, double v, double s)
 {
   if (nbridge[i] >= maxbridge) return 0;

@@ -51,7 +51,13 @@ class FixCapillaryBridge : public Fix {
 
   int add_bridge(int i, tagint jtag, double v, double s);    // 0 if full
   int remove_bridge(int i, tagint jtag, double &v);          // 0 if absent
-  int find_bridge(int i, tagint jtag) const;                 // slot or -1
+  int find_bridge(int i, tagint jtag) const                  // slot or -1
+  {
+    const tagint *p = partner[i];
+    for (int m = 0, n = nbridge[i]; m < n; m++)
+      if (p[m] == jtag) return m;
+    return -1;
+  }
   double removed_liquid();    // liquid removed with atoms, all ranks (collective)
   double added_liquid();      // liquid given to new atoms, all ranks (collective)
   void sync_carried();        // carried = free + own shares, for every owned atom

@@ -7,6 +7,8 @@
 
 #include "fix_capillary_wet.h"
 
+#include "capillary_bridge_engine.h"
+
 #include "error.h"
 #include "force.h"
 #include "pair.h"
@@ -38,6 +40,6 @@ int FixCapillaryWet::setmask()
 
 void FixCapillaryWet::init()
 {
-  if (!force->pair_match("granular/capillary", 1))
-    error->all(FLERR, "fix capillary/wet requires pair_style granular/capillary");
+  if (!BridgeEngine::find(lmp))
+    error->all(FLERR, "fix capillary/wet requires pair_style granular/capillary or gran/hooke/history/capillary");
 }

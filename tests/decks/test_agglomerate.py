@@ -455,7 +455,7 @@ class BadInput(ct.DeckTest):
         d = deck("run 0\n").replace("pair_style granular/capillary\n", "").replace(PAIR, "")
         d = d.replace("thermo_style custom step f_agg[1] f_agg[3]\n", "")
         out, _ = ct.run(d, expect_error=True, extra_files={"in.data": data_file(ring(), (0.01,) * 3)})
-        self.assertIn("requires pair_style granular/capillary (found none)", out)
+        self.assertIn("requires pair_style granular/capillary or gran/hooke/history/capillary (found none)", out)
         # pair granular/capillary without any capillary term
         d = deck("run 0\n").replace(PAIR, "pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity")
         d = d.replace("thermo_style custom step f_agg[1] f_agg[3]\n", "")

@@ -5,6 +5,7 @@
 // function against itself except where a property (symmetry, scaling,
 // continuity, sign) is the thing under test.  SI units throughout.
 
+#include "capillary_kernel.h"
 #include "capillary_law.h"
 
 #include <gtest/gtest.h>
@@ -118,36 +119,26 @@ constexpr double KAP = 0.457415890362674;     // 2 pi 0.0728
 constexpr double RGEO = 4.89897948556636e-4;  // sqrt(4e-4 * 6e-4)
 constexpr double KR = 2.24087106325881e-4;    // KAP * RGEO
 constexpr double LAMBDA = 4.0e-5;
-constexpr double DRUPT = 1.0e-4;
 }    // namespace
 
 TEST(CapillaryForce, OverlapIsConstant)
 {
   // kappa R = 0.457415890362674 * 4.89897948556636e-4 = 2.24087106325881e-4
-  EXPECT_REL(capillary_force(-1.0e-6, KAP, RGEO, LAMBDA, DRUPT), KR);
-  EXPECT_REL(capillary_force(-1.0e-4, KAP, RGEO, LAMBDA, DRUPT), KR);
-  EXPECT_REL(capillary_force(0.0, KAP, RGEO, LAMBDA, DRUPT), KR);
+  EXPECT_REL(capillary_force(-1.0e-6, KAP, RGEO, LAMBDA), KR);
+  EXPECT_REL(capillary_force(-1.0e-4, KAP, RGEO, LAMBDA), KR);
+  EXPECT_REL(capillary_force(0.0, KAP, RGEO, LAMBDA), KR);
 }
 
 TEST(CapillaryForce, ContinuousAtZeroGap)
 {
   // exp(-1e-18 / 4e-5) = 1 - 2.5e-14
-  EXPECT_REL(capillary_force(1.0e-18, KAP, RGEO, LAMBDA, DRUPT), KR);
+  EXPECT_REL(capillary_force(1.0e-18, KAP, RGEO, LAMBDA), KR);
 }
 
 TEST(CapillaryForce, DecayLengthGivesOneOverE)
 {
   // kappa R / e = 2.24087106325881e-4 / 2.718281828459045 = 8.24370394488906e-5
-  EXPECT_REL(capillary_force(LAMBDA, KAP, RGEO, LAMBDA, DRUPT), 8.24370394488906e-5);
-}
-
-TEST(CapillaryForce, ZeroBeyondRupture)
-{
-  // at d_rupt the bridge still exists: kappa R exp(-2.5) > 0
-  EXPECT_GT(capillary_force(DRUPT, KAP, RGEO, LAMBDA, DRUPT), 0.0);
-  const double just_beyond = std::nextafter(DRUPT, std::numeric_limits<double>::infinity());
-  EXPECT_EQ(capillary_force(just_beyond, KAP, RGEO, LAMBDA, DRUPT), 0.0);
-  EXPECT_EQ(capillary_force(1.0, KAP, RGEO, LAMBDA, DRUPT), 0.0);
+  EXPECT_REL(capillary_force(LAMBDA, KAP, RGEO, LAMBDA), 8.24370394488906e-5);
 }
 
 // ---------------------------------------------------------------- lubrication
@@ -158,6 +149,20 @@ constexpr double RLUB = 5.0e-4;    // m
 constexpr double D0 = 4.0e-7;      // m, 5e-4 * d_min with d_min = 800 um
 constexpr double VN = 0.01;        // m/s, closing
 constexpr double F_AT_CONTACT = 2.94524311274043e-5;    // 1.5 pi R^2 eta vn / delta0
+
+// the lubrication force as the bridge engine computes it (capillary_kernel.h), between
+// two spheres of radius r, heavy enough that the bound m_eff / (Z dt) is far away
+double lubrication_force(double gap, double vn, double eta, double r, double d0)
+{
+  LiquidCoeff c;
+  c.cap = c.lub = 1;
+  c.eta = eta;
+  c.delta0 = d0;
+  c.vbridge = 1.0e-12;
+  c.derive();
+  const BridgeConstants b = bridge_constants(c, c.vbridge, r, r, 1.0e6, 1.0e6, 1.0e-9);
+  return lubrication_cached(gap, vn, 1, b);
+}
 }    // namespace
 
 TEST(CapillaryLubrication, PositiveGap)

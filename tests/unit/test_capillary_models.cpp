@@ -37,11 +37,9 @@ TEST(Willett, ContactAndOverlap)
   EXPECT_DOUBLE_EQ(willett_force(1e-300, KAP, RH, V), KAP * RH);
 }
 
-TEST(Willett, ZeroBeyondRuptureAndMonotone)
+TEST(Willett, MonotoneUpToRupture)
 {
   const double dr = rupture_distance(V, 0.0);
-  EXPECT_EQ(willett_force_cut(1.0001 * dr, KAP, RH, V, dr), 0.0);
-  EXPECT_GT(willett_force_cut(0.9999 * dr, KAP, RH, V, dr), 0.0);
   double prev = willett_force(0.0, KAP, RH, V);
   for (int k = 1; k <= 20; k++) {
     const double f = willett_force(dr * k / 20.0, KAP, RH, V);
@@ -71,14 +69,6 @@ TEST(Rabinovich, ImmersionDepthBothForms)
   EXPECT_REL(rabinovich_immersion(h, RH, V), 7.65871065926615e-5, 1e-12);
 }
 
-TEST(Rabinovich, FillingAngle)
-{
-  // alpha^2 = 2 d_sp / R': alpha(1e-5) = 0.564900826814840
-  EXPECT_REL(rabinovich_filling_angle(1e-5, RH, V), 0.564900826814840, 1e-12);
-  // decreases with separation
-  EXPECT_LT(rabinovich_filling_angle(2e-5, RH, V), rabinovich_filling_angle(1e-5, RH, V));
-}
-
 TEST(Rabinovich, HandValues)
 {
   // H = 0, theta = 0: 2 pi g R' (1 + sin(a) sin(a)), alpha = 0.582500901228988
@@ -94,9 +84,6 @@ TEST(Rabinovich, LimitsAndSymmetry)
   // (the second term goes as alpha sin(theta), alpha ~ (V/R^3)^(1/4): 1e-4 here)
   EXPECT_REL(rabinovich_force(0.0, G, 0.3, RH, tiny), KAP * RH * std::cos(0.3), 1e-3);
   EXPECT_DOUBLE_EQ(rabinovich_force(-1e-6, G, 0.0, RH, V), rabinovich_force(0.0, G, 0.0, RH, V));
-  const double dr = rupture_distance(V, 0.0);
-  EXPECT_EQ(rabinovich_force_cut(1.0001 * dr, G, 0.0, RH, V, dr), 0.0);
-  EXPECT_GT(rabinovich_force_cut(0.9999 * dr, G, 0.0, RH, V, dr), 0.0);
   // continuous at contact
   EXPECT_REL(rabinovich_force(1e-14, G, 0.0, RH, V), rabinovich_force(0.0, G, 0.0, RH, V), 1e-8);
 }

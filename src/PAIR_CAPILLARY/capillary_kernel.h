@@ -1,0 +1,108 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   The bridge force kernel: the constants of one bridge, computed once when
+   the bridge (or the engine's list of bridges) is made, and the force from
+   them at every step.  These are the formulas of capillary_law.h with the
+   per-bridge factors taken out of the loop; tests/unit/test_capillary_kernel.cpp
+   checks them against those formulas.  Pure C++, no LAMMPS types.
+------------------------------------------------------------------------- */
+
+#ifndef CAPILLARY_KERNEL_H
+#define CAPILLARY_KERNEL_H
+
+#include "capillary_coeffs.h"
+#include "capillary_law.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace Capillary {
+
+struct BridgeConstants {
+  double radsum;    // R_i + R_j
+  double cutsq;     // (R_i + R_j + d_rupt)^2: beyond it the bridge ruptures (Lian et al.)
+  double kr;        // kappa sqrt(R_i R_j): the force at contact (Richefeu et al. eq. 1)
+  double invlam;    // 1 / lambda, lambda = c h(r) sqrt(V / R')  (Richefeu et al. eq. 3)
+  double lubc;      // 3/2 pi eta R_i R_j: the Reynolds coefficient times the film thickness
+  double delta0;    // asperity length (the film thickness at and inside contact)
+  double cmax1;     // m_eff / dt: the lubrication bound with one bridge per atom
+};
+
+// the constants of a bridge of volume vb between spheres of radii ri, rj and masses mi, mj
+inline BridgeConstants bridge_constants(const LiquidCoeff &c, double vb, double ri, double rj,
+                                        double mi, double mj, double dt)
+{
+  BridgeConstants b;
+  b.radsum = ri + rj;
+  const double reach = b.radsum + rupture_distance(vb, c.theta);
+  b.cutsq = reach * reach;
+  b.kr = c.kappa * geometric_radius(ri, rj);
+  b.invlam = 1.0 / decay_length(vb, ri, rj, c.cdecay);
+  b.lubc = c.lub ? 1.5 * PI * ri * rj * c.eta : 0.0;
+  b.delta0 = c.delta0;
+  const double meff = mi * mj / (mi + mj);
+  b.cmax1 = lubrication_bound(meff, dt, 1);
+  return b;
+}
+
+// the bridge has ruptured: its gap exceeds d_rupt (rsq = squared centre distance)
+inline bool bridge_ruptured(double rsq, const BridgeConstants &b) { return rsq > b.cutsq; }
+
+// exp(-y) for y >= 0, inlined for the force loop (a libm call per bridge was a tenth of
+// a wet step).  Table method (Tang, ACM TOMS 15, 144, 1989): y = (k + j/N) ln2 + r with
+// N = 256, |r| <= ln2 / 2N; exp(-y) = 2^-k 2^(-j/N) exp(-r), exp(-r) by its Taylor
+// series to r^4 (truncation below 4e-17), 2^-k from the exponent bits.  Within a few
+// ulp of std::exp (tests/unit/test_capillary_kernel.cpp).
+struct ExpTable {
+  static constexpr int N = 256;
+  double t[N];    // 2^(-j/N)
+  ExpTable()
+  {
+    for (int j = 0; j < N; j++) t[j] = std::exp2(-(double) j / N);
+  }
+};
+
+inline const ExpTable exp_table;    // one per program (C++17 inline variable)
+
+inline double exp_neg(double y)
+{
+  const ExpTable &table = exp_table;
+  if (!(y < 700.0)) return std::exp(-y);    // far tail, NaN
+  constexpr double N_OVER_LN2 = 369.329930467574818;            // 256 / ln2
+  constexpr double LN2_OVER_N_HI = 2.70760617331689e-03;    // ln2 / 256 to 32 bits: m * HI is exact
+  constexpr double LN2_OVER_N_LO = 7.453964567463233e-13;   // the rest of ln2 / 256
+  // round to nearest by truncation (y >= 0): one SSE2 conversion, no libm call
+  const long long m = (long long) (y * N_OVER_LN2 + 0.5);
+  const double mf = (double) m;
+  const double r = (y - mf * LN2_OVER_N_HI) - mf * LN2_OVER_N_LO;
+  const double r2 = r * r;
+  // exp(-r) = (1 - r) + r^2 ((1/2 - r/6) + r^2/24), two short chains (Estrin)
+  const double p = (1.0 - r) + r2 * ((0.5 - r * (1.0 / 6.0)) + r2 * (1.0 / 24.0));
+  const long long k = m >> 8;
+  const unsigned long long bits = (unsigned long long) (1023 - k) << 52;
+  double two;
+  std::memcpy(&two, &bits, sizeof(two));
+  return (table.t[m & 255] * p) * two;
+}
+
+// Richefeu et al. (2006) eq. 1 from the cached constants: kappa R under overlap,
+// kappa R exp(-gap / lambda) in the gap
+inline double richefeu_cached(double gap, const BridgeConstants &b)
+{
+  return gap <= 0.0 ? b.kr : b.kr * exp_neg(gap * b.invlam);
+}
+
+// Reynolds' lubrication force with the asperity cut-off and CAPILLARY's bound
+// (capillary_law.h lubrication_coeff, lubrication_bound); z = the larger bridge
+// count of the two atoms, vn > 0 when the gap closes (the force is then repulsive)
+inline double lubrication_cached(double gap, double vn, int z, const BridgeConstants &b)
+{
+  const double c = b.lubc / ((gap > 0.0 ? gap : 0.0) + b.delta0);
+  const double cmax = z > 1 ? b.cmax1 / z : b.cmax1;
+  return (c < cmax ? c : cmax) * vn;
+}
+
+}    // namespace Capillary
+
+#endif
