@@ -984,7 +984,6 @@ void BridgeEngine::initial_bridges()
     }
   }
   ruptured.clear();
-  missing_tags.clear();
   nonfinite = {0, 0};
   resolve_events();
 }
