@@ -7,9 +7,10 @@ Conventions (also in examples/agglomerate-shear/README.md):
 
       X_m = I^alpha_m * xi^beta_m,   beta_g = beta_b = +1,  beta_e = -1,
 
-  and alpha_m is searched, not assumed.  In the study's words (SPEC 7) the collapse
-  variable of g and b has alpha/beta = 1 in I^alpha / xi^beta, i.e. X = (xi/I)^1 here:
-  alpha_g = alpha_b = -1; for erosion I^(1/4)/xi, i.e. alpha_e = 1/4.
+  and alpha_m is searched, not assumed.  The study (SPEC 7): the normalised rates of g
+  and b fall as I grows and collapse on X = xi I (alpha_g = alpha_b = +1, beta = +1)
+  with power laws of negative exponent (n_g, n_b < 0); only the raw rates K = (K t_i)
+  gdot grow with I.  Erosion collapses on I^(1/4)/xi, i.e. alpha_e = 1/4.
   Master curves:
       g, b:  y = A X^n                                  (power law)
       e:     y = A (X - X0)^n  for X > X0,  0 otherwise  (truncated power law)
@@ -291,7 +292,9 @@ def write_fits(path, fits, meta=None):
 
 CONVENTIONS = ("X_m = I^alpha_m * xi^beta_m with beta_g = beta_b = 1, beta_e = -1; "
                "g, b: K t_i = A X^n; e: K t_i = A (X - X0)^n above X0, 0 below; "
-               "I0 = X0^(1/alpha_e): borderline xi = (I/I0)^alpha_e")
+               "I0 = X0^(1/alpha_e): borderline xi = (I/I0)^alpha_e; "
+               "the study: alpha_g = alpha_b = +1 (X = xi I) with n_g, n_b < 0 "
+               "(K t_i falls with I), alpha_e = 1/4")
 
 
 # ---- figures ----------------------------------------------------------------------------

@@ -163,6 +163,37 @@ print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
         for i in d1:
             self.assertAlmostEqual(d1[i][6], d2[i][6], delta=1e-12 * V)
 
+    def test_newton_off_same_bridges(self):
+        # newton off: each owner evaluates its own side of a bridge to a ghost, the lower
+        # ID's owner judges the rupture; on 1 and 2 ranks the bridges are those of newton on
+        body = (STATS + 'fix pr all print 50 "CAP s ${nb} ${nf} ${nr} $(v_tot:%.17g)" screen yes\n'
+                "variable fabs atom abs(fx)+abs(fy)+abs(fz)\ncompute fs all reduce sum fx fy fz\n"
+                "compute fa all reduce sum v_fabs\n"
+                'fix pf all print 50 "CAP f $(c_fs[1]:%.17g) $(c_fs[2]:%.17g) $(c_fs[3]:%.17g) '
+                '$(c_fa:%.17g)" screen yes\nrun 1500\n'
+                "write_dump all custom final.dump id fx fy fz x y z d_liquid modify sort id "
+                "format float %.17g\n")
+        ref, wr = run_cloud(body=body)
+        rows_ref = ct.values(ref, "s")
+        self.assertGreater(rows_ref[-1][2], 0, "no rupture: test vacuous")
+        for nprocs in (1, 2):
+            with self.subTest(nprocs=nprocs):
+                deck = cloud(body=body).replace("units si\n", "units si\nnewton off\n")
+                self.assertIn("newton off", deck)
+                out, w = ct.run(deck, nprocs=nprocs, extra_files={"cloud.data": cloud_data()})
+                rows = ct.values(out, "s")
+                self.assertEqual([r[:3] for r in rows], [r[:3] for r in rows_ref])
+                for a, b in zip(rows, rows_ref):
+                    self.assertRel(a[3], b[3], 1e-12, "total liquid")
+                # each side of a bridge across a periodic boundary is computed from its own
+                # image of the partner, whose position differs by round-off: the sum of
+                # forces is zero to about 1e-11 of sum |f| here (the same before the bridge
+                # engine's links, and for pair granular's contacts with newton off)
+                for r in ct.values(out, "f"):
+                    for k in range(3):
+                        self.assertLess(abs(r[k]), 1e-10 * r[3], "sum of forces")
+                compare_dumps(self, os.path.join(wr, "final.dump"), os.path.join(w, "final.dump"), 1e-8)
+
     def test_restart_continues(self):
         # N steps, restart, N steps against 2N steps in one go
         n, m = 300, 300

@@ -12,8 +12,10 @@ SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__),
 sys.path.insert(0, os.path.join(SRC, "tools"))
 import scaling  # noqa: E402
 
-TRUE = {"alpha_g": -1.0, "A_g": 0.05, "n_g": -0.9,
-        "alpha_b": -1.0, "A_b": 0.02, "n_b": -1.3,
+# the study's signs (SPEC 7): g and b collapse on X = xi I (alpha = +1, beta = +1) with
+# power laws falling in X (n < 0): K t_i falls as I grows
+TRUE = {"alpha_g": 1.0, "A_g": 0.05, "n_g": -0.9,
+        "alpha_b": 1.0, "A_b": 0.02, "n_b": -1.3,
         "alpha_e": 0.25, "A_e": 0.5, "n_e": 1.5, "X0": 0.1}
 TRUE["I0"] = TRUE["X0"] ** (1 / TRUE["alpha_e"])
 
@@ -72,10 +74,12 @@ class Synthetic(unittest.TestCase):
         xi = np.log([r["xi"] for r in rows])
         y = np.log([r["Kg_ti"] for r in rows])
         g = np.round(xi, 6)
-        q0, _ = scaling.collapse_quality(I, xi, y, g, -1.0, 1.0)
-        q1, _ = scaling.collapse_quality(I, xi, y, g, -0.7, 1.0)
+        q0, _ = scaling.collapse_quality(I, xi, y, g, 1.0, 1.0)
+        q1, _ = scaling.collapse_quality(I, xi, y, g, 0.7, 1.0)
+        q2, _ = scaling.collapse_quality(I, xi, y, g, -1.0, 1.0)    # the old misreading
         self.assertLess(q0, 1e-20)
         self.assertGreater(q1, 1e-3)
+        self.assertGreater(q2, 1e-3)
 
     def test_outputs(self):
         import tempfile
