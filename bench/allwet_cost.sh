@@ -5,7 +5,8 @@
 #      ratio, 1 rank, for granular/capillary against pair granular and for
 #      gran/hooke/history/capillary against gran/hooke/history (and, with OLD=path to
 #      another build of the plugin, for that build too: before/after);
-#   2. the 2-rank speed-up of the all-wet run on 8000 beads (t_1 / t_2);
+#   2. the 2-rank speed-up of the all-wet run on 8000 beads (t_1 / t_2), of the same beads
+#      dry (LAMMPS's own part), and of the difference (the liquid model's part);
 #   3. the set-up (the initial bridges, logged by the pair style) against the number of
 #      wet beads, SETUP_EDGES (default 22 47 100: 1.06e4, 1.04e5, 1.0e6 beads), with the
 #      fitted exponent of t = a N^b.
@@ -30,7 +31,7 @@ run1() {  # run1 KEY NP style plugin edge steps
   (cd "$tmp" && "${cmd[@]}" > /dev/null)
   t[$key]="${t[$key]:-} $(grep 'Loop time' "$out" | awk '{print $4}')"
   # mean bridge count over the thermo lines (every 100 steps)
-  nb[$key]=$(awk '/^ +Step/{on=1; next} /^Loop time/{on=0} on && NF==3 {s+=$3; n++} END{if (n) printf "%.1f", s/n; else print 0}' "$out")
+  nb[$key]=$(awk '/^ *Step/{on=1; next} /^Loop time/{on=0} on && NF==3 {s+=$3; n++} END{if (n) printf "%.1f", s/n; else print 0}' "$out")
 }
 
 for r in $(seq "$reps"); do
@@ -41,6 +42,8 @@ for r in $(seq "$reps"); do
   [ -n "$old" ] && run1 oldwet 1 capillary "$old" "$edge" "$steps"
   run1 wet20n1 1 capillary "$plugin" 20 "$((steps / 2))"
   run1 wet20n2 2 capillary "$plugin" 20 "$((steps / 2))"
+  run1 dry20n1 1 granular "$plugin" 20 "$((steps / 2))"
+  run1 dry20n2 2 granular "$plugin" 20 "$((steps / 2))"
 done
 med() { echo "${t[$1]}" | median; }
 nsper() { awk -v w="$1" -v d="$2" -v b="$3" -v s="$steps" 'BEGIN{printf "%.1f", (w-d)/(b*s)*1e9}'; }
@@ -58,7 +61,10 @@ printf "  %-36s %8.3f\n" "gran/hooke/history (dry reference)" "$(med hdry)"
 printf "  %-36s %8.3f %10s %14s %8s\n" "gran/hooke/history/capillary" "$(med hwet)" "${nb[hwet]}" \
   "$(nsper "$(med hwet)" "$(med hdry)" "${nb[hwet]}")" "$(ratio "$(med hwet)" "$(med hdry)")"
 echo "  granular/capillary / gran/hooke/history/capillary (wet): $(ratio "$(med wet)" "$(med hwet)")"
-echo "2 ranks against 1, all-wet, 8000 beads, $((steps / 2)) steps: t1 $(med wet20n1) s, t2 $(med wet20n2) s, speed-up $(ratio "$(med wet20n1)" "$(med wet20n2)")"
+echo "2 ranks against 1, 8000 beads, $((steps / 2)) steps:"
+echo "  wet (granular/capillary): t1 $(med wet20n1) s, t2 $(med wet20n2) s, speed-up $(ratio "$(med wet20n1)" "$(med wet20n2)")"
+echo "  dry (pair granular, the same beads): t1 $(med dry20n1) s, t2 $(med dry20n2) s, speed-up $(ratio "$(med dry20n1)" "$(med dry20n2)")"
+echo "  the liquid model's part (wet - dry): speed-up $(awk -v a="$(med wet20n1)" -v b="$(med wet20n2)" -v c="$(med dry20n1)" -v d="$(med dry20n2)" 'BEGIN{printf "%.2f", (a-c)/(b-d)}')"
 
 echo "set-up: the initial bridges of an all-wet lattice (run 0, 1 rank)"
 printf "  %10s %12s %12s\n" "beads" "bridges" "time (s)"

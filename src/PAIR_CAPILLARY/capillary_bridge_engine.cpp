@@ -1194,6 +1194,17 @@ void BridgeEngine::resolve_events()
       if (j < nlocal) return j;
     return -1;
   };
+  // every rank sees every event, so it updates its ghost copies of the two atoms
+  // itself, with the owner's arithmetic in the owner's order: the ghosts then hold the
+  // owners' free liquid and bridge counts without a forward communication
+  int *nb = fixb->nbridge;
+  auto ghosts = [&](tagint t, double dliq, int dnb) {
+    for (int j = tagmap.first(t); j >= 0; j = tagmap.next_of(j))
+      if (j >= nlocal) {
+        liq[j] += dliq;
+        nb[j] += dnb;
+      }
+  };
   int touched = 0;
   for (const Event &e : rupt) {
     double v;
@@ -1204,6 +1215,8 @@ void BridgeEngine::resolve_events()
       liq[i] += e.share_hi;
       touched = 1;
     }
+    ghosts(e.lo, e.share_lo, -1);
+    ghosts(e.hi, e.share_hi, -1);
   }
   // newton off: the owner of the higher ID has a link of its own to a ghost partner,
   // which the rupture judged by the lower ID's owner ends: the links are made again
@@ -1242,6 +1255,8 @@ void BridgeEngine::resolve_events()
       fixb->add_bridge(ihi, e.lo, e.v, e.share_hi);
       liq[ihi] -= e.share_hi;
     }
+    ghosts(e.lo, -e.share_lo, 1);
+    ghosts(e.hi, -e.share_hi, 1);
     // the new bridge's link, where this rank evaluates it
     if (ilo >= 0) {
       const int j = closest_partner(ilo, e.hi);
@@ -1257,10 +1272,6 @@ void BridgeEngine::resolve_events()
   fixb->nruptured += (bigint) rupt.size();
   fixb->nformed += (bigint) formed.size();
   fixb->update_output();
-  // ghosts must see this step's bridge counts and liquid before the forces: the
-  // lubrication bound of a pair uses both atoms' counts, and the candidates of the
-  // next step the partners' free liquid
-  CapillaryCompat::forward_comm(comm, fixb);
 }
 
 /* ----------------------------------------------------------------------
