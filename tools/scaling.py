@@ -322,7 +322,7 @@ def plot_all(rows, fits, extra, outdir):
             o = np.argsort(I[s])
             pos = y[o] > 0
             ax.errorbar(I[s][o][pos], y[o][pos], yerr=e[o][pos], fmt="o-", color=c, ms=4,
-                        label=f"ξ = {x0:g}")
+                        label=f"ξ = {x0:.2g}")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("I")
@@ -342,7 +342,7 @@ def plot_all(rows, fits, extra, outdir):
         y = np.array([r[f"K{m}_ti"] for r in rows])
         for c, x0 in zip(colours, xis):
             s = (np.round(xi, 6) == x0) & ~disp & (y > 0)
-            ax.plot(X[s], y[s], "o", color=c, ms=4, label=f"ξ = {x0:g}")
+            ax.plot(X[s], y[s], "o", color=c, ms=4, label=f"ξ = {x0:.2g}")
         xs = np.geomspace(X[~disp].min(), X[~disp].max(), 200)
         if m == "e":
             X0 = extra["X0"]
