@@ -633,7 +633,7 @@ std::vector<std::string> BridgeEngine::read_coeff_history(FILE *fp)
    reverse communication of forces.
 ------------------------------------------------------------------------- */
 
-void BridgeEngine::compute(NeighList *list)
+void BridgeEngine::compute(NeighList *list, int **touch)
 {
   if (!liquid_active) return;
   if (need_setup) setup_liquid();
@@ -642,7 +642,7 @@ void BridgeEngine::compute(NeighList *list)
   else if (links_dirty || recompute_constants || update->dt != links_dt) build_links();
   const int nold = (int) links.size();
   bridge_pass();
-  find_candidates(list);
+  find_candidates(list, touch);
   resolve_events();
   // after the events: the deferred links and the new bridges, with this step's counts
   for (int k : deferred) {
@@ -788,7 +788,7 @@ BridgeEngine::Link BridgeEngine::make_link(int i, int j, double vb) const
   Link l;
   l.i = i;
   l.j = j;
-  l.model = lc(ti, tj).model;
+  l.model = (short) lc(ti, tj).model;
   l.both = (j < atom->nlocal || force->newton_pair) ? 1 : 0;
   l.jtag = atom->tag[j];
   l.vb = vb;
@@ -1058,11 +1058,11 @@ void BridgeEngine::bridge_pass()
     }
     const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
     const double rsq = dx * dx + dy * dy + dz * dz;
-    // a non-finite position or velocity would make the bridge force NaN: x * 0 == 0
-    // holds for every finite x, fails for inf and NaN
-    const double vs = v[i][0] + v[i][1] + v[i][2] + v[j][0] + v[j][1] + v[j][2];
-    if (!(rsq <= l.b.cutsq && vs * 0.0 == 0.0)) {
-      if (!(rsq * 0.0 == 0.0) || !(vs * 0.0 == 0.0)) {
+    // a non-finite position (x * 0 == 0 holds for every finite x, fails for inf and
+    // NaN) or, below, a non-finite force (a velocity through the lubrication) stops
+    // the run at this step's reduction, before anything is applied or printed
+    if (!(rsq <= l.b.cutsq)) {
+      if (!(rsq * 0.0 == 0.0)) {
         if (nonfinite.first == 0 || tag[i] < nonfinite.first) nonfinite = {tag[i], l.jtag};
         continue;
       }
@@ -1090,6 +1090,10 @@ void BridgeEngine::bridge_pass()
       fl = c * vn;
     }
     const double fpair = (fl - fc) * rinv;
+    if (!(fpair * 0.0 == 0.0)) {
+      if (nonfinite.first == 0 || tag[i] < nonfinite.first) nonfinite = {tag[i], l.jtag};
+      continue;
+    }
     const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
     push_force(f, i, j, l.both, fx, fy, fz);
     if (vflag) tally_virial(l, dx, dy, dz, fx, fy, fz);
@@ -1102,7 +1106,7 @@ void BridgeEngine::bridge_pass()
    they could pay are skipped before their neighbours
 ------------------------------------------------------------------------- */
 
-void BridgeEngine::find_candidates(NeighList *list)
+void BridgeEngine::find_candidates(NeighList *list, int **touch)
 {
   double **x = atom->x;
   const double *radius = atom->radius;
@@ -1121,7 +1125,9 @@ void BridgeEngine::find_candidates(NeighList *list)
         liq[i] < (1.0 - 1e-12) * vmin_type[ti] * radius[i] / (radius[i] + rmax_all))
       continue;
     const int *jlist = firstneigh[i];
+    const int *touching = touch ? touch[i] : nullptr;
     for (int jj = 0; jj < numneigh[i]; jj++) {
+      if (touching && !touching[jj]) continue;
       const int j = jlist[jj] & NEIGHMASK;
       if (!(liq[j] > 0.0)) continue;
       const int tj = type[j];
@@ -1271,7 +1277,6 @@ void BridgeEngine::resolve_events()
   }
   fixb->nruptured += (bigint) rupt.size();
   fixb->nformed += (bigint) formed.size();
-  fixb->update_output();
 }
 
 /* ----------------------------------------------------------------------

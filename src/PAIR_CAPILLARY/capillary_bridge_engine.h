@@ -82,7 +82,10 @@ class BridgeEngine : protected Pointers {
   void set_maxbridge(int n) { maxbridge = n; }
 
   // ---- the force call (after the parent's compute) ----
-  void compute(NeighList *list);
+  // touch: the parent's contact flags of list (FixNeighHistory::firstflag, set for every
+  // pair at this step's contacts), or nullptr; new bridges need contact, so a pair
+  // flagged as not touching is skipped without its distance
+  void compute(NeighList *list, int **touch = nullptr);
   // single(): adds the bridge force of i-j (if bridged) to fforce; out[0..2] =
   // capillary (negative: attractive), lubrication, volume
   void single(int i, int j, double rsq, double &fforce, double *out);
@@ -132,8 +135,8 @@ class BridgeEngine : protected Pointers {
   // a bridge this rank evaluates: local atom i, the closest image j of its partner
   struct Link {
     int i, j;
-    int model;
-    int both;    // 1: the force is applied to j too (j owned, or newton on)
+    short model;
+    short both;    // 1: the force is applied to j too (j owned, or newton on)
     tagint jtag;
     double vb;
     Capillary::BridgeConstants b;
@@ -159,7 +162,7 @@ class BridgeEngine : protected Pointers {
   void fill_shares();
   void initial_bridges();
   void bridge_pass();
-  void find_candidates(NeighList *list);
+  void find_candidates(NeighList *list, int **touch);
   void resolve_events();
   void apply_link(const Link &l);
   void add_force(const Link &l, double dx, double dy, double dz, double fpair);

@@ -91,6 +91,7 @@ int FixCapillaryBridge::add_bridge(int i, tagint jtag, double v, double s)
   volume[i][nbridge[i]] = v;
   share[i][nbridge[i]] = s;
   nbridge[i]++;
+  nbridge_out[i] = nbridge[i];    // the per-atom output follows at once
   return 1;
 }
 
@@ -107,6 +108,7 @@ int FixCapillaryBridge::remove_bridge(int i, tagint jtag, double &v)
     share[i][k - 1] = share[i][k];
   }
   nbridge[i]--;
+  nbridge_out[i] = nbridge[i];
   return 1;
 }
 

@@ -8,7 +8,9 @@
 
 #include "capillary_law.h"
 
+#include "atom.h"
 #include "comm.h"
+#include "fix_neigh_history.h"
 #include "error.h"
 #include "utils.h"
 
@@ -107,7 +109,9 @@ void PairGranHookeHistoryCapillary::setup()
 void PairGranHookeHistoryCapillary::compute(int eflag, int vflag)
 {
   PairGranHookeHistory::compute(eflag, vflag);
-  engine->compute(list);
+  // gran/hooke/history sets its contact flags for every pair of the list at every step
+  int **touch = (history && fix_history && !atom->molecular) ? fix_history->firstflag : nullptr;
+  engine->compute(list, touch);
 }
 
 /* ----------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix_neigh_history.h"
 #include "utils.h"
 
 #include <cmath>
@@ -129,7 +130,10 @@ void PairGranularCapillary::setup()
 void PairGranularCapillary::compute(int eflag, int vflag)
 {
   PairGranular::compute(eflag, vflag);
-  engine->compute(list);
+  // pair granular sets its contact flags for every pair of the list at every step when
+  // it keeps history (and no special bonds skip pairs)
+  int **touch = (use_history && fix_history && !atom->molecular) ? fix_history->firstflag : nullptr;
+  engine->compute(list, touch);
 }
 
 /* ----------------------------------------------------------------------
