@@ -4,13 +4,15 @@
 # DIR/pNN/done and is skipped, so the same command continues a sweep that was stopped
 # (kill it, or run out of time) from the points file.  A finished point's series.dat is
 # compressed to series.dat.gz (what tools/sweep.py analyse reads, and what is committed).
-# Run one runner per DIR at a time.
+# Run one runner per DIR at a time; KEEP_CLAIMS=1 adds workers to a runner that is
+# already going (its claims are kept, so the new workers take other points).
 #   bash tools/run-sweep.sh DIR [JOBS]
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 dir=$(cd "$1" && pwd); jobs=${2:-2}
 claims="$dir/.claims"
-rm -rf "$claims"; mkdir -p "$claims"     # claims of a runner that was stopped
+[ "${KEEP_CLAIMS:-0}" = 1 ] || rm -rf "$claims"    # claims of a runner that was stopped
+mkdir -p "$claims"
 n=$(grep -vc '^#' "$dir/points.txt")
 worker() {
   local line name
