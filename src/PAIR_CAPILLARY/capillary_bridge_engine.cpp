@@ -604,7 +604,7 @@ void BridgeEngine::write_coeff_history(FILE *fp)
   }
 }
 
-std::vector<std::string> BridgeEngine::read_coeff_history(FILE *fp)
+void BridgeEngine::replay_coeff_history(FILE *fp, const std::function<void(int, char **)> &coeff)
 {
   std::vector<std::string> lines;
   int n = 0;
@@ -619,7 +619,12 @@ std::vector<std::string> BridgeEngine::read_coeff_history(FILE *fp)
     MPI_Bcast(buf.data(), len + 1, MPI_CHAR, 0, world);
     lines.emplace_back(buf.data());
   }
-  return lines;
+  for (const std::string &line : lines) {
+    std::vector<std::string> words = utils::split_words(line);
+    std::vector<char *> argv;
+    for (std::string &w : words) argv.push_back(&w[0]);
+    coeff((int) argv.size(), argv.data());
+  }
 }
 
 /* ----------------------------------------------------------------------

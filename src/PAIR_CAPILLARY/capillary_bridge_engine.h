@@ -77,7 +77,9 @@ class BridgeEngine : protected Pointers {
   void stability_warning(const std::function<double(int, int, double)> &contact_step);
   // restart: the pair_coeff lines, replayed by the pair style on read
   void write_coeff_history(FILE *);
-  std::vector<std::string> read_coeff_history(FILE *);
+  // reads the lines written by write_coeff_history() and gives each, split into words,
+  // to the pair style's coeff()
+  void replay_coeff_history(FILE *, const std::function<void(int, char **)> &coeff);
   int maxbridge_setting() const { return maxbridge; }
   void set_maxbridge(int n) { maxbridge = n; }
 

@@ -148,12 +148,7 @@ void PairGranHookeHistoryCapillary::read_restart(FILE *fp)
   if (comm->me == 0) utils::sfread(FLERR, &maxbridge, sizeof(int), 1, fp, nullptr, error);
   MPI_Bcast(&maxbridge, 1, MPI_INT, 0, world);
   engine->set_maxbridge(maxbridge);
-  for (const std::string &line : engine->read_coeff_history(fp)) {
-    std::vector<std::string> words = utils::split_words(line);
-    std::vector<char *> argv;
-    for (std::string &w : words) argv.push_back(&w[0]);
-    coeff((int) argv.size(), argv.data());
-  }
+  engine->replay_coeff_history(fp, [this](int narg, char **arg) { coeff(narg, arg); });
 }
 
 /* ---------------------------------------------------------------------- */

@@ -196,12 +196,7 @@ void PairGranularCapillary::write_restart(FILE *fp)
 void PairGranularCapillary::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
-  for (const std::string &line : engine->read_coeff_history(fp)) {
-    std::vector<std::string> words = utils::split_words(line);
-    std::vector<char *> argv;
-    for (std::string &w : words) argv.push_back(&w[0]);
-    coeff((int) argv.size(), argv.data());
-  }
+  engine->replay_coeff_history(fp, [this](int narg, char **arg) { coeff(narg, arg); });
 }
 
 /* ---------------------------------------------------------------------- */
