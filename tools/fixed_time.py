@@ -16,9 +16,10 @@ other than the sweep's are the stiffness checks: compared with the soft run of t
 (I, xi), not fitted.
 
 Writes RESDIR (default DIR/results): runs.csv, fits.json, fits.md (both protocols, with
-errors), checks.md (stiffness), and figures: rates_raw.png (K against I), and for each
-protocol its collapse, master curves and phase diagram (scaling.py), M against strain,
-dry-wet forces against I.
+errors), checks.md (stiffness), and figures: rates_raw.png (K against I, the study's
+figure 5), for each protocol its collapse, master curves and phase diagram (scaling.py;
+figures 7 and 8), M_g and M_b against strain at the lowest I and M_e against strain at
+I near 0.1 (figures 3 and 4), forces.png (dry-wet forces against I, figure 6).
 """
 import argparse
 import csv
@@ -154,25 +155,35 @@ def plot_raw(points, outdir, proto):
 
 
 def plot_M_and_forces(d, rows, points, outdir):
+    """The study's figures 3, 4 and 6 (SPEC 7): M_g and M_b against strain for every xi at
+    the lowest I, M_e against strain for every xi at the I nearest 0.1, and the dry-wet
+    normal force against I, one curve per xi."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     whole = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
-    colours = plt.cm.plasma(np.linspace(0, 0.85, max(len(whole), 1)))
-    for c, r in zip(colours, sorted(whole, key=lambda r: (r["xi"], r["I"]))):
-        s = agg_analysis.read_series(os.path.join(d, r["name"], "series.dat"))
-        for ax, m in zip(axes, MODES):
-            ax.plot(s["strain_now"], s[f"M{m}"], color=c, lw=1,
-                    label=f"I = {r['I']:.2g}, {xi_label(r['xi'])}")
-    for ax, m in zip(axes, MODES):
-        ax.set_xscale("symlog", linthresh=1.0)
-        ax.set_xlabel("shear strain")
-        ax.set_ylabel(f"$M_{m}$")
-    axes[0].legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(os.path.join(outdir, "M_strain.png"), dpi=120)
-    plt.close(fig)
+    if not whole:
+        return
+    targets = sorted({r["I_target"] for r in whole})
+    panels = (("M_gb_lowest_I.png", min(targets), ("g", "b")),
+              ("M_e_I_near_0.1.png", min(targets, key=lambda t: abs(math.log(t / 0.1))), ("e",)))
+    for fname, it, modes in panels:
+        sel = sorted((r for r in whole if r["I_target"] == it), key=lambda r: r["xi"])
+        fig, axes = plt.subplots(1, len(modes), figsize=(5.5 * len(modes), 4), squeeze=False)
+        colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(sel), 1)))
+        for c, r in zip(colours, sel):
+            s = agg_analysis.read_series(os.path.join(d, r["name"], "series.dat"))
+            for ax, m in zip(axes[0], modes):
+                ax.plot(s["strain_now"], s[f"M{m}"], color=c, lw=1.2, label=xi_label(r["xi"]))
+        for ax, m in zip(axes[0], modes):
+            ax.set_xlabel("shear strain")
+            ax.set_ylabel(f"$M_{m}$")
+            ax.set_title(f"I = {np.mean([r['I'] for r in sel]):.2g}, T = {sel[0]['duration']:g} s",
+                         fontsize=9)
+        axes[0][0].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(outdir, fname), dpi=120)
+        plt.close(fig)
     fig, ax = plt.subplots(figsize=(5.5, 4))
     xis = sorted({round(p["xi"], 2) for p in points})
     colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(xis), 1)))
