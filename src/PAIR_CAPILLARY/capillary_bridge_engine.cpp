@@ -1025,13 +1025,6 @@ void BridgeEngine::tally_virial(const Link &l, double dx, double dy, double dz, 
   }
 }
 
-void BridgeEngine::add_force(const Link &l, double dx, double dy, double dz, double fpair)
-{
-  const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
-  push_force(atom->f, l.i, l.j, l.both, fx, fy, fz);
-  if (owner->vflag_either) tally_virial(l, dx, dy, dz, fx, fy, fz);
-}
-
 /* ----------------------------------------------------------------------
    the pass over the links: each bridge once.  Ruptures (gap > d_rupt,
    judged by the owner of the lower ID) and non-finite positions or
@@ -1382,23 +1375,34 @@ double BridgeEngine::capillary_magnitude(const Link &l, double gap, int ti, int 
    counts of now, and its application
 ------------------------------------------------------------------------- */
 
+void BridgeEngine::link_terms(const Link &l, double dx, double dy, double dz, double r,
+                              double &fc, double &fl) const
+{
+  double **v = atom->v;
+  const int *nb = fixb->nbridge;
+  const int i = l.i, j = l.j;
+  const double gap = r - l.b.radsum;
+  fc = capillary_magnitude(l, gap, atom->type[i], atom->type[j]);
+  fl = 0.0;
+  if (l.b.lubc > 0.0) {
+    const double vn = -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy +
+                        (v[i][2] - v[j][2]) * dz) * (1.0 / r);
+    fl = Capillary::lubrication_cached(gap, vn, nb[i] > nb[j] ? nb[i] : nb[j], l.b);
+  }
+}
+
 void BridgeEngine::apply_link(const Link &l)
 {
-  double **x = atom->x, **v = atom->v;
-  const int *nb = fixb->nbridge;
+  double **x = atom->x;
   const int i = l.i, j = l.j;
   const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
   const double r = sqrt(dx * dx + dy * dy + dz * dz);
-  const double rinv = 1.0 / r;
-  const double gap = r - l.b.radsum;
-  const double fc = capillary_magnitude(l, gap, atom->type[i], atom->type[j]);
-  double fl = 0.0;
-  if (l.b.lubc > 0.0) {
-    const double vn = -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy +
-                        (v[i][2] - v[j][2]) * dz) * rinv;
-    fl = Capillary::lubrication_cached(gap, vn, nb[i] > nb[j] ? nb[i] : nb[j], l.b);
-  }
-  add_force(l, dx, dy, dz, (fl - fc) * rinv);
+  double fc, fl;
+  link_terms(l, dx, dy, dz, r, fc, fl);
+  const double fpair = (fl - fc) * (1.0 / r);
+  const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
+  push_force(atom->f, i, j, l.both, fx, fy, fz);
+  if (owner->vflag_either) tally_virial(l, dx, dy, dz, fx, fy, fz);
 }
 
 /* ----------------------------------------------------------------------
@@ -1412,19 +1416,11 @@ void BridgeEngine::single(int i, int j, double rsq, double &fforce, double *out)
   if (!fixb || !liquid_active) return;
   const int m = fixb->find_bridge(i, atom->tag[j]);
   if (m < 0) return;
-  double gap, fc, fl;
+  double **x = atom->x;
   const Link l = make_link(i, j, fixb->volume[i][m]);
   const double r = sqrt(rsq);
-  gap = r - l.b.radsum;
-  fc = capillary_magnitude(l, gap, atom->type[i], atom->type[j]);
-  fl = 0.0;
-  if (l.b.lubc > 0.0) {
-    double **x = atom->x, **v = atom->v;
-    const double vn = -((v[i][0] - v[j][0]) * (x[i][0] - x[j][0]) +
-                        (v[i][1] - v[j][1]) * (x[i][1] - x[j][1]) +
-                        (v[i][2] - v[j][2]) * (x[i][2] - x[j][2])) / r;
-    fl = Capillary::lubrication_cached(gap, vn, MAX(fixb->nbridge[i], fixb->nbridge[j]), l.b);
-  }
+  double fc, fl;
+  link_terms(l, x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2], r, fc, fl);
   fforce += (fl - fc) / r;
   out[0] = -fc;
   out[1] = fl;
@@ -1443,11 +1439,10 @@ int BridgeEngine::bridge_state(int i, int m, double &gap, double &fc, double &fl
   if (j < 0) return -1;
   double **x = atom->x;
   const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-  double fforce = 0.0, out[3];
-  single(i, j, dx * dx + dy * dy + dz * dz, fforce, out);
-  gap = sqrt(dx * dx + dy * dy + dz * dz) - atom->radius[i] - atom->radius[j];
-  fc = -out[0];
-  fl = out[1];
+  const double r = sqrt(dx * dx + dy * dy + dz * dz);
+  const Link l = make_link(i, j, fixb->volume[i][m]);
+  link_terms(l, dx, dy, dz, r, fc, fl);
+  gap = r - l.b.radsum;
   return j;
 }
 

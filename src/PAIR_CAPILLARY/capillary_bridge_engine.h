@@ -167,7 +167,10 @@ class BridgeEngine : protected Pointers {
   void find_candidates(NeighList *list, int **touch);
   void resolve_events();
   void apply_link(const Link &l);
-  void add_force(const Link &l, double dx, double dy, double dz, double fpair);
+  // capillary and lubrication magnitudes of a link at separation (dx, dy, dz), r, with
+  // the bridge counts of now (deferred and new links, single(), the bridge compute)
+  void link_terms(const Link &l, double dx, double dy, double dz, double r, double &fc,
+                  double &fl) const;
   void tally_virial(const Link &l, double dx, double dy, double dz, double fx, double fy,
                     double fz);
   double capillary_magnitude(const Link &l, double gap, int ti, int tj) const;
