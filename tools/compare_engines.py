@@ -47,29 +47,22 @@ def decks(steps):
     return out
 
 
-def allwet(steps, plugin, lmp):
+def allwet(steps):
     deck = open(os.path.join(here, "..", "bench", "in.dry")).read()
-    deck = deck.replace("run ${steps}", "set type 1 d_liquid 1e-10\n" + cloud_body(int(steps), 20))
-    return deck
+    return deck.replace("run ${steps}", "set type 1 d_liquid 1e-10\n" + cloud_body(int(steps), 20))
 
 
-def run(name, nprocs, deck, plugin, workdir):
-    ct.PLUGIN = plugin
+def run(nprocs, deck, workdir):
     os.makedirs(workdir, exist_ok=True)
-    deck = deck.replace("plugin load " + ct.PLUGIN, "plugin load " + plugin)
-    out, wd = ct.run(deck, nprocs=nprocs, workdir=workdir,
-                     extra_files={"cloud.data": tcl.cloud_data()})
-    return out, wd
+    return ct.run(deck, nprocs=nprocs, workdir=workdir,
+                  extra_files={"cloud.data": tcl.cloud_data()})
 
 
-def force_steps(path):
-    return ct.read_dump_all(path)
-
-
-def compare(name, nprocs, deck_old, deck_new, old, new, base):
-    oa, wa = run(name, nprocs, deck_old, old, os.path.join(base, "old"))
-    ob, wb = run(name, nprocs, deck_new, new, os.path.join(base, "new"))
-    fa, fb = force_steps(os.path.join(wa, "forces.dump")), force_steps(os.path.join(wb, "forces.dump"))
+def compare(name, nprocs, deck_old, deck_new, base):
+    oa, wa = run(nprocs, deck_old, os.path.join(base, "old"))
+    ob, wb = run(nprocs, deck_new, os.path.join(base, "new"))
+    fa = ct.read_dump_all(os.path.join(wa, "forces.dump"))
+    fb = ct.read_dump_all(os.path.join(wb, "forces.dump"))
     worst = []
     for (sa, da), (sb, db) in zip(fa, fb):
         assert sa == sb
@@ -98,23 +91,19 @@ def main():
     ap.add_argument("--work", default="/tmp/compare-engines")
     a = ap.parse_args()
     ct.LMP = a.lmp
+    # the decks run in their own directories: the plugins by absolute path
+    a.old, a.new = os.path.abspath(a.old), os.path.abspath(a.new)
     rows = []
-    todo = []
-    for name, nprocs, _ in decks(a.steps):
-        todo.append(name)
-    for k, name in enumerate(todo):
-        ct.PLUGIN = a.old
-        d_old = decks(a.steps)[k][2]
-        nprocs = decks(a.steps)[k][1]
-        ct.PLUGIN = a.new
-        d_new = decks(a.steps)[k][2]
-        rows.append(compare(name, nprocs, d_old, d_new, a.old, a.new,
-                            os.path.join(a.work, f"d{k}")))
+    ct.PLUGIN = a.old    # the decks load the plugin named when they are written
+    old_decks = decks(a.steps)
+    ct.PLUGIN = a.new
+    new_decks = decks(a.steps)
+    for k, ((name, nprocs, d_old), (_, _, d_new)) in enumerate(zip(old_decks, new_decks)):
+        rows.append(compare(name, nprocs, d_old, d_new, os.path.join(a.work, f"d{k}")))
         print(rows[-1], flush=True)
-    d_old = allwet(300, a.old, a.lmp).replace("${plugin}", a.old)
-    d_new = allwet(300, a.new, a.lmp).replace("${plugin}", a.new)
-    rows.append(compare("all-wet gas (bench/in.dry)", 1, d_old, d_new, a.old, a.new,
-                        os.path.join(a.work, "allwet")))
+    d_old = allwet(300).replace("${plugin}", a.old)
+    d_new = allwet(300).replace("${plugin}", a.new)
+    rows.append(compare("all-wet gas (bench/in.dry)", 1, d_old, d_new, os.path.join(a.work, "allwet")))
     print(rows[-1], flush=True)
     print("\n| deck | steps | bridges at end | formed | ruptured | max force difference, "
           "step 0 | over the first 20 steps | bridge counts identical | free liquid | "
