@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
+#include <queue>
 #include <utility>
 #include <vector>
 
@@ -41,6 +43,55 @@ inline std::vector<int> components(int n, const std::vector<std::pair<int, int>>
   std::vector<int> label(n);
   for (int k = 0; k < n; k++) label[k] = find(k);
   return label;
+}
+
+// One round of label propagation on one rank (fix agglomerate).  Nodes 0..nown-1 are the
+// rank's own atoms, the others its ghosts, whose labels stay as given this round; label
+// 0 marks an atom that is not a node.  Each own node takes the smallest label it is
+// linked to, directly or through own nodes, with the lattice shift of the neighbour it
+// took it from (3 ints per node: a ghost's shift already includes its periodic image).
+// first/adj: the links of each own node (CSR, indices of own or ghost atoms).  Processed
+// in increasing label order, so each own node is settled once: O((n + links) log n).
+// Returns 1 if any own label changed.
+template <class Tag>
+int relax_labels(int nown, const std::vector<int> &first, const std::vector<int> &adj,
+                 std::vector<Tag> &label, std::vector<int> &shift)
+{
+  int changed = 0;
+  auto take = [&](int to, int from) {
+    label[to] = label[from];
+    for (int d = 0; d < 3; d++) shift[3 * to + d] = shift[3 * from + d];
+  };
+  // the ghosts' labels first
+  for (int i = 0; i < nown; i++) {
+    if (label[i] == 0) continue;
+    for (int a = first[i]; a < first[i + 1]; a++) {
+      const int j = adj[a];
+      if (j >= nown && label[j] != 0 && label[j] < label[i]) {
+        take(i, j);
+        changed = 1;
+      }
+    }
+  }
+  using Item = std::pair<Tag, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> todo;
+  for (int i = 0; i < nown; i++)
+    if (label[i] != 0) todo.push({label[i], i});
+  while (!todo.empty()) {
+    const Item it = todo.top();
+    todo.pop();
+    const int i = it.second;
+    if (it.first != label[i]) continue;    // superseded by a smaller label
+    for (int a = first[i]; a < first[i + 1]; a++) {
+      const int j = adj[a];
+      if (j < nown && label[j] != 0 && label[i] < label[j]) {
+        take(j, i);
+        changed = 1;
+        todo.push({label[j], j});
+      }
+    }
+  }
+  return changed;
 }
 
 // Eigenvalues of the symmetric tensor g (row-major 3x3), in decreasing

@@ -31,19 +31,13 @@
 using namespace LAMMPS_NS;
 using Capillary::BridgeConstants;
 using Capillary::LiquidCoeff;
-using Event = Capillary::Event<tagint>;
+using Entry = Capillary::LedgerEntry<tagint>;
 
 static const char FIXID[] = "CAPILLARY_BRIDGES";
 static const int DEFAULT_MAXBRIDGE = 24;
 
 namespace {
 bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
-
-Event make_event(tagint ti, tagint tj, double v, double si, double sj, double li, double lj)
-{
-  if (ti < tj) return {ti, tj, v, si, sj, li, lj};
-  return {tj, ti, v, sj, si, lj, li};
-}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -52,7 +46,8 @@ BridgeEngine::BridgeEngine(LAMMPS *lmp, Pair *p, const std::string &style) :
     Pointers(lmp), owner(p), style_name(style), ntypes(0), maxbridge(DEFAULT_MAXBRIDGE),
     liquid_index(-1), liquid_active(0), need_setup(1), fix_final(0), fixb(nullptr),
     cutmax_seen(0.0), rmax_all(0.0), map_stamp(-1), links_dirty(1), links_dt(-1.0),
-    recompute_constants(0), nonfinite({0, 0})
+    recompute_constants(0), initial_pass(0), max_rounds(0), rounds_warned(0),
+    missing_partner(0), nonfinite({0, 0})
 {
   // the bridge store exists from now on, so that thermo_style and dump can name
   // its outputs before the first run; init_style() re-creates it once, which
@@ -643,6 +638,7 @@ void BridgeEngine::compute(NeighList *list, int **touch)
   if (!liquid_active) return;
   if (need_setup) setup_liquid();
   if (!liquid_active) return;
+  fixb->comm_steps++;
   if (neighbor->lastcall != map_stamp) rebuild();
   else if (links_dirty || recompute_constants || update->dt != links_dt) build_links();
   const int nold = (int) links.size();
@@ -672,6 +668,8 @@ void BridgeEngine::compute(NeighList *list, int **touch)
 void BridgeEngine::setup_liquid()
 {
   need_setup = 0;
+  fixb->comm_bytes = 0.0;
+  fixb->comm_steps = 0;
   const double *liq = atom->dvector[liquid_index];
   const int nlocal = atom->nlocal;
   int wet = 0;
@@ -805,14 +803,14 @@ BridgeEngine::Link BridgeEngine::make_link(int i, int j, double vb) const
 void BridgeEngine::build_links()
 {
   links.clear();
-  missing_tags.clear();
+  missing_partner = 0;
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++)
     for (int m = 0; m < fixb->nbridge[i]; m++) {
       const tagint jt = fixb->partner[i][m];
       const int j = closest_partner(i, jt);
       if (j < 0) {
-        missing_tags.push_back(jt);
+        missing_partner = 1;
         continue;
       }
       if (keep_link(i, j)) links.push_back(make_link(i, j, fixb->volume[i][m]));
@@ -841,9 +839,9 @@ void BridgeEngine::follow_renumbering()
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (!any) return;
 
-  fixb->comm_selftag = 1;
+  fixb->comm_mode = FixCapillaryBridge::COMM_SELFTAG;
   CapillaryCompat::forward_comm(comm, fixb);
-  fixb->comm_selftag = 0;
+  fixb->comm_mode = FixCapillaryBridge::COMM_LIQUID;
   const int nall = nlocal + atom->nghost;
   Capillary::TagIndexMap<tagint> old;
   old.reset(nall, nall);
@@ -981,16 +979,16 @@ void BridgeEngine::initial_bridges()
               if (gap > lq.drupt) continue;
               if (fixb->find_bridge(i, tag[j]) >= 0) continue;
               const double v = lq.vbridge;
-              cand.push_back(make_event(tag[i], tag[j], v,
-                                        Capillary::liquid_share(v, radius[i], radius[j]),
-                                        Capillary::liquid_share(v, radius[j], radius[i]),
-                                        liq[i], liq[j]));
+              cand.push_back({i, j, v, Capillary::liquid_share(v, radius[i], radius[j]),
+                              Capillary::liquid_share(v, radius[j], radius[i])});
             }
     }
   }
   ruptured.clear();
   nonfinite = {0, 0};
+  initial_pass = 1;
   resolve_events();
+  initial_pass = 0;
 }
 
 // the force fpair * (dx, dy, dz) on i, its opposite on j (on the owned atom only for a
@@ -1038,7 +1036,6 @@ void BridgeEngine::bridge_pass()
 {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const int vflag = owner->vflag_either;
-  const double *radius = atom->radius;
   const tagint *tag = atom->tag;
   const int *type = atom->type;
   rupt.clear();
@@ -1064,9 +1061,7 @@ void BridgeEngine::bridge_pass()
         if (nonfinite.first == 0 || tag[i] < nonfinite.first) nonfinite = {tag[i], l.jtag};
         continue;
       }
-      const double vb = l.vb;
-      rupt.push_back({tag[i], l.jtag, vb, Capillary::liquid_share(vb, radius[i], radius[j]),
-                      Capillary::liquid_share(vb, radius[j], radius[i]), 0.0, 0.0});
+      rupt.push_back({i, j});
       ruptured.push_back(k);
       continue;
     }
@@ -1139,24 +1134,39 @@ void BridgeEngine::find_candidates(NeighList *list, int **touch)
       const double si = Capillary::liquid_share(v, radius[i], radius[j]);
       const double sj = Capillary::liquid_share(v, radius[j], radius[i]);
       if (liq[i] < si || liq[j] < sj) continue;
-      cand.push_back(make_event(tag[i], tag[j], v, si, sj, liq[i], liq[j]));
+      cand.push_back({i, j, v, si, sj});
     }
   }
 }
 
 /* ----------------------------------------------------------------------
-   every rank sees every event of the step, sorted by ID pair, and applies
-   those of its own atoms: the decisions do not depend on the decomposition
-   (capillary_events.h).  One reduction of four counters per step; the
-   events are gathered only on steps that have some.
+   this step's events, resolved with neighbour communication only
+   (doc/design.md, "Events"):
+     1. ruptures end the records of owned atoms at once; a ghost partner's
+        owner gets a message;
+     2. each candidate becomes an offer to each of its two atoms, directly
+        for an owned atom, by message for a ghost;
+     3. one variable-size reverse comm delivers the messages to the owners;
+     4. each owned atom's ledger: its candidates in partner-ID order;
+     5. rounds (capillary_events.h): each atom declares the candidates it
+        is ready to decide and whether it can pay, the declarations to
+        ghost partners go to their owners (reverse comm), and a candidate
+        both atoms declared is decided on both sides alike, records and
+        links made by each owner for its own atom; the outcome is the
+        sequential rule's (pairs in ID order, formed while both can pay);
+     6. the ghosts get the new liquid and counts (forward comm, 2 doubles).
+   Collectives: one reduction of 4 counters every step; on steps with
+   events (anywhere) one of 1 int per round and one of 4 counters.
+   Nothing depends on the number of ranks.
 ------------------------------------------------------------------------- */
 
 void BridgeEngine::resolve_events()
 {
-  int mine[4] = {(int) rupt.size(), (int) cand.size(), (int) !missing_tags.empty(),
+  int mine[4] = {(int) rupt.size(), (int) cand.size(), (int) missing_partner,
                  nonfinite.first != 0},
       tot[4];
   MPI_Allreduce(mine, tot, 4, MPI_INT, MPI_SUM, world);
+  fixb->comm_bytes += (double) sizeof(mine);
   if (tot[3]) {
     // the lowest atom ID with a non-finite bridge, and its partner (error path only);
     tagint ids[2] = {nonfinite.first ? nonfinite.first : MAXTAGINT, MAXTAGINT}, all[2];
@@ -1169,112 +1179,147 @@ void BridgeEngine::resolve_events()
                update->ntimestep);
   }
   if (tot[2]) end_bridges_of_removed_atoms();
-  missing_tags.clear();
+  missing_partner = 0;
   if (tot[0] == 0 && tot[1] == 0) return;
-  const int nprocs = comm->nprocs;
-  auto gather = [&](std::vector<Event> &ev) {
-    if (nprocs == 1) return;
-    std::vector<double> buf;
-    buf.reserve(ev.size() * Capillary::EVENT_DOUBLES);
-    for (const Event &e : ev) Capillary::pack_event(buf, e);
-    std::vector<int> counts(nprocs), displs(nprocs, 0);
-    int n = (int) buf.size();
-    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-    for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
-    std::vector<double> all(displs[nprocs - 1] + counts[nprocs - 1]);
-    MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                   MPI_DOUBLE, world);
-    ev = Capillary::unpack_events<tagint>(all);
-  };
-  if (tot[0]) gather(rupt);
-  if (tot[1]) gather(cand);
-  const std::vector<Event> formed = Capillary::resolve_formation(rupt, cand);
 
-  // apply to owned atoms
   double *liq = atom->dvector[liquid_index];
-  const int nlocal = atom->nlocal;
-  auto owned = [&](tagint t) {
-    for (int j = tagmap.first(t); j >= 0; j = tagmap.next_of(j))
-      if (j < nlocal) return j;
-    return -1;
-  };
-  // every rank sees every event, so it updates its ghost copies of the two atoms
-  // itself, with the owner's arithmetic in the owner's order: the ghosts then hold the
-  // owners' free liquid and bridge counts without a forward communication
-  int *nb = fixb->nbridge;
-  auto ghosts = [&](tagint t, double dliq, int dnb) {
-    for (int j = tagmap.first(t); j >= 0; j = tagmap.next_of(j))
-      if (j >= nlocal) {
-        liq[j] += dliq;
-        nb[j] += dnb;
-      }
-  };
-  int touched = 0;
-  for (const Event &e : rupt) {
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  fixb->board_reset(nall);
+
+  // an owned atom's record of the bridge to jtag ends: its share becomes free liquid
+  auto end_record = [&](int a, tagint jtag) {
+    const int m = fixb->find_bridge(a, jtag);
+    if (m < 0) return 0;
+    liq[a] += fixb->share[a][m];
     double v;
-    int i = owned(e.lo);
-    if (i >= 0 && fixb->remove_bridge(i, e.hi, v)) liq[i] += e.share_lo;
-    i = owned(e.hi);
-    if (i >= 0 && fixb->remove_bridge(i, e.lo, v)) {
-      liq[i] += e.share_hi;
-      touched = 1;
+    fixb->remove_bridge(a, jtag, v);
+    return 1;
+  };
+  // 1. ruptures, judged by the owner of the lower ID
+  for (const Rupture &r : rupt) {
+    end_record(r.i, tag[r.j]);
+    if (r.j < nlocal) end_record(r.j, tag[r.i]);
+    else fixb->board_post(r.j, FixCapillaryBridge::MSG_RUPTURE, tag[r.i], 0.0, 0.0);
+  }
+  // 2. each candidate goes to the ledgers of its two atoms
+  ledger.clear();
+  for (const Candidate &c : cand) {
+    ledger.push_back(Capillary::ledger_entry(c.i, c.j, tag[c.j], c.si, c.v));
+    if (c.j < nlocal) ledger.push_back(Capillary::ledger_entry(c.j, c.i, tag[c.i], c.sj, c.v));
+    else fixb->board_post(c.j, FixCapillaryBridge::MSG_OFFER, tag[c.i], c.v, c.sj);
+  }
+  // 3. to the owners
+  CapillaryCompat::reverse_comm_variable(comm, fixb);
+  int touched = 0;
+  bigint counts[4] = {(bigint) rupt.size(), 0, 0, 0};    // ruptured, formed, full, unmapped
+  for (const FixCapillaryBridge::Message &msg : fixb->board) {
+    if (msg.atom >= nlocal) continue;    // posted here, or passed on to its owner
+    if (msg.kind == FixCapillaryBridge::MSG_RUPTURE) {
+      touched |= end_record(msg.atom, msg.partner);
+    } else {
+      const int j = closest_partner(msg.atom, msg.partner);
+      if (j < 0) counts[3]++;
+      else ledger.push_back(Capillary::ledger_entry(msg.atom, j, msg.partner, msg.share, msg.v));
     }
-    ghosts(e.lo, e.share_lo, -1);
-    ghosts(e.hi, e.share_hi, -1);
   }
   // newton off: the owner of the higher ID has a link of its own to a ghost partner,
   // which the rupture judged by the lower ID's owner ends: the links are made again
   // at the next step (this step skips it, its record being gone)
   if (!force->newton_pair && touched) links_dirty = 1;
-  // owned atoms of each new bridge, looked up once; check capacity on all ranks
-  // before anything is applied, so an overflow stops every rank cleanly
-  std::vector<std::pair<int, int>> own(formed.size());
-  std::vector<std::pair<int, int>> add;
-  for (size_t k = 0; k < formed.size(); k++) {
-    own[k] = {owned(formed[k].lo), owned(formed[k].hi)};
-    if (own[k].first >= 0) add.emplace_back(own[k].first, 1);
-    if (own[k].second >= 0) add.emplace_back(own[k].second, 1);
+
+  // 4. the ledgers in partner order, one entry per pair; where each atom's starts
+  Capillary::sort_ledgers(ledger);
+  std::vector<int> seg;
+  for (size_t k = 0; k < ledger.size(); k++)
+    if (k == 0 || ledger[k].i != ledger[k - 1].i) seg.push_back((int) k);
+  seg.push_back((int) ledger.size());
+  // the entry of owned atom a for partner jtag, or nullptr
+  auto entry = [&](int a, tagint jtag) -> Entry * {
+    const Entry key = Capillary::ledger_entry(a, 0, jtag, 0.0, 0.0);
+    auto it = std::lower_bound(ledger.begin(), ledger.end(), key);
+    return (it != ledger.end() && it->same(key)) ? &*it : nullptr;
+  };
+
+  // 5. rounds of declarations (capillary_events.h) until no candidate is open anywhere;
+  //    a step stops after MAX_ROUNDS (the initial distribution does not): what is still
+  //    open is proposed again at the next step if the atoms still touch
+  tagint full_tag = 0;
+  int rounds = 0;
+  for (;;) {
+    fixb->board_reset(nall);
+    for (size_t s = 0; s + 1 < seg.size(); s++) {
+      const int a = ledger[seg[s]].i;
+      Capillary::declare(&ledger[seg[s]], seg[s + 1] - seg[s], liq[a]);
+    }
+    for (const Entry &e : ledger) {
+      if (!e.mine) continue;
+      if (e.j < nlocal) {
+        if (Entry *f = entry(e.j, tag[e.i])) {
+          f->theirs = 1;
+          f->theirs_pays = e.mine_pays;
+        }
+      } else {
+        fixb->board_post(e.j, FixCapillaryBridge::MSG_DECLARE, tag[e.i], e.mine_pays, 0.0);
+      }
+    }
+    CapillaryCompat::reverse_comm_variable(comm, fixb);
+    for (const FixCapillaryBridge::Message &msg : fixb->board) {
+      if (msg.atom >= nlocal) continue;
+      if (Entry *f = entry(msg.atom, msg.partner)) {
+        f->theirs = 1;
+        f->theirs_pays = msg.v > 0.5;
+      }
+    }
+    int open = 0;
+    for (Entry &e : ledger) {
+      const int a = e.i;
+      if (Capillary::decide(e)) {
+        if (!fixb->add_bridge(a, e.partner, e.v, e.share)) {
+          counts[2]++;
+          full_tag = MAX(full_tag, tag[a]);
+        } else {
+          liq[a] -= e.share;
+          if (tag[a] < e.partner) counts[1]++;
+          const int j = closest_partner(a, e.partner);
+          if (j < 0) counts[3]++;
+          else if (keep_link(a, j)) links.push_back(make_link(a, j, e.v));
+        }
+      }
+      open += e.open;
+    }
+    rounds++;
+    int anyopen = 0;
+    MPI_Allreduce(&open, &anyopen, 1, MPI_INT, MPI_MAX, world);
+    fixb->comm_bytes += (double) sizeof(int);
+    if (!anyopen) break;
+    if (!initial_pass && rounds >= MAX_ROUNDS) {
+      if (!rounds_warned && comm->me == 0)
+        error->warning(FLERR, "pair {}: the new bridges of step {} were not all decided in {} "
+                       "rounds; the rest are proposed again at the next step (reported once)",
+                       style_name, update->ntimestep, MAX_ROUNDS);
+      rounds_warned = 1;
+      break;
+    }
   }
-  std::sort(add.begin(), add.end());
-  tagint over = 0, overall;
-  for (size_t k = 0; k < add.size();) {
-    size_t e = k;
-    while (e < add.size() && add[e].first == add[k].first) e++;
-    if (fixb->nbridge[add[k].first] + (int) (e - k) > maxbridge)
-      over = MAX(over, atom->tag[add[k].first]);
-    k = e;
-  }
-  MPI_Allreduce(&over, &overall, 1, MPI_LMP_TAGINT, MPI_MAX, world);
-  if (overall)
+  max_rounds = MAX(max_rounds, rounds);
+  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LMP_BIGINT, MPI_SUM, world);
+  fixb->comm_bytes += (double) sizeof(counts);
+  if (counts[2]) {
+    tagint all;
+    MPI_Allreduce(&full_tag, &all, 1, MPI_LMP_TAGINT, MPI_MAX, world);
     error->all(FLERR, "pair {}: atom {} would have more than {} bridges; raise 'pair_style {} "
-               "... maxbridge N'", style_name, overall, maxbridge, style_name);
-  for (size_t k = 0; k < formed.size(); k++) {
-    const Event &e = formed[k];
-    const int ilo = own[k].first, ihi = own[k].second;
-    if (ilo >= 0) {
-      fixb->add_bridge(ilo, e.hi, e.v, e.share_lo);
-      liq[ilo] -= e.share_lo;
-    }
-    if (ihi >= 0) {
-      fixb->add_bridge(ihi, e.lo, e.v, e.share_hi);
-      liq[ihi] -= e.share_hi;
-    }
-    ghosts(e.lo, -e.share_lo, 1);
-    ghosts(e.hi, -e.share_hi, 1);
-    // the new bridge's link, where this rank evaluates it
-    if (ilo >= 0) {
-      const int j = closest_partner(ilo, e.hi);
-      if (j < 0) links_dirty = 1;
-      else if (keep_link(ilo, j)) links.push_back(make_link(ilo, j, e.v));
-    }
-    if (ihi >= 0 && !force->newton_pair) {
-      const int j = closest_partner(ihi, e.lo);
-      if (j < 0) links_dirty = 1;
-      else if (j >= nlocal) links.push_back(make_link(ihi, j, e.v));
-    }
+               "... maxbridge N'", style_name, all, maxbridge, style_name);
   }
-  fixb->nruptured += (bigint) rupt.size();
-  fixb->nformed += (bigint) formed.size();
+  if (counts[3])
+    error->all(FLERR, "pair {}: {} candidate bridges have a partner that is not among the "
+               "wet ghost atoms of its rank at step {}; increase the ghost cutoff "
+               "(comm_modify cutoff)", style_name, counts[3], update->ntimestep);
+  fixb->nruptured += counts[0];
+  fixb->nformed += counts[1];
+
+  // 6. the ghosts see this step's liquid and counts
+  CapillaryCompat::forward_comm(comm, fixb);
 }
 
 /* ----------------------------------------------------------------------
@@ -1282,10 +1327,11 @@ void BridgeEngine::resolve_events()
    was removed (delete_atoms, fix evaporate, lost through a boundary): its
    bridges end on the survivors' side, each survivor takes back the share it
    paid, and the removed atom's own liquid was counted when it left.  A
-   partner that exists but is not a ghost means the ghost cut-off is short.
-   Collective; runs only on steps with such bridges.  The missing IDs are
-   gathered to every rank: their number is that of the bridges of the atoms
-   removed since the last step.
+   partner that exists but is not a ghost means the ghost cut-off is short:
+   then the partner misses its survivor too.  Each missing pair goes to a
+   rank chosen by its IDs (comm->rendezvous); a pair reported from both of
+   its atoms stops the run.  Collective; runs only on steps with such
+   bridges, and sends only the pairs of those bridges.
 ------------------------------------------------------------------------- */
 
 // bridge m of local atom i ends because its partner is gone: the atom takes back the
@@ -1297,38 +1343,54 @@ void BridgeEngine::end_bridge_to_removed(int i, int m)
   fixb->remove_bridge(i, fixb->partner[i][m], v);
 }
 
+namespace {
+struct MissingPair {
+  tagint lo, hi;
+  bool operator<(const MissingPair &o) const { return lo < o.lo || (lo == o.lo && hi < o.hi); }
+};
+
+// rendezvous callback: the lowest ID of a pair reported twice, in *ptr (0 if none)
+int twice_reported(int n, char *inbuf, int &flag, int *& /*procs*/, char *& /*outbuf*/, void *ptr)
+{
+  auto *p = reinterpret_cast<MissingPair *>(inbuf);
+  std::sort(p, p + n);
+  tagint &bad = *static_cast<tagint *>(ptr);
+  for (int k = 1; k < n; k++)
+    if (!(p[k - 1] < p[k]) && (bad == 0 || p[k].lo < bad)) bad = p[k].lo;
+  flag = 0;    // nothing goes back
+  return 0;
+}
+}    // namespace
+
 void BridgeEngine::end_bridges_of_removed_atoms()
 {
-  std::sort(missing_tags.begin(), missing_tags.end());
-  missing_tags.erase(std::unique(missing_tags.begin(), missing_tags.end()), missing_tags.end());
-  const int nprocs = comm->nprocs;
-  int n = (int) missing_tags.size();
-  std::vector<int> counts(nprocs), displs(nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
-  std::vector<tagint> all(displs[nprocs - 1] + counts[nprocs - 1]);
-  MPI_Allgatherv(missing_tags.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(),
-                 displs.data(), MPI_LMP_TAGINT, world);
-  std::sort(all.begin(), all.end());
-  all.erase(std::unique(all.begin(), all.end()), all.end());
-  // does any rank own it?  (a scan of the owned atoms: no atom map needed)
-  std::vector<int> owned(all.size(), 0);
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    auto it = std::lower_bound(all.begin(), all.end(), atom->tag[i]);
-    if (it != all.end() && *it == atom->tag[i]) owned[it - all.begin()] = 1;
-  }
-  MPI_Allreduce(MPI_IN_PLACE, owned.data(), (int) owned.size(), MPI_INT, MPI_MAX, world);
-  for (size_t k = 0; k < all.size(); k++)
-    if (owned[k])
-      error->all(FLERR, "pair {}: atom {}, a bridge partner, is not among the ghost atoms of "
-                 "its partner's rank; increase the ghost cutoff (comm_modify cutoff)",
-                 style_name, all[k]);
+  const int nlocal = atom->nlocal, nprocs = comm->nprocs;
+  const tagint *tag = atom->tag;
+  std::vector<MissingPair> pairs;
+  std::vector<int> procs;
+  for (int i = 0; i < nlocal; i++)
+    for (int m = 0; m < fixb->nbridge[i]; m++) {
+      const tagint jt = fixb->partner[i][m];
+      if (closest_partner(i, jt) >= 0) continue;
+      const MissingPair p = {MIN(tag[i], jt), MAX(tag[i], jt)};
+      pairs.push_back(p);
+      procs.push_back((int) ((p.lo * 2654435761ULL + p.hi) % (unsigned long long) nprocs));
+    }
+  tagint bad = 0, badall;
+  char *none = nullptr;
+  comm->rendezvous(0, (int) pairs.size(), reinterpret_cast<char *>(pairs.data()),
+                   sizeof(MissingPair), 0, procs.data(), twice_reported, 0, none,
+                   sizeof(MissingPair), &bad);
+  fixb->comm_bytes += (double) pairs.size() * sizeof(MissingPair);
+  if (bad == 0) bad = MAXTAGINT;
+  MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (badall != MAXTAGINT)
+    error->all(FLERR, "pair {}: atom {} and a bridge partner are not among each other's ghost "
+               "atoms; increase the ghost cutoff (comm_modify cutoff)", style_name, badall);
   bigint ended = 0;
   for (int i = 0; i < nlocal; i++)
     for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
-      const tagint jt = fixb->partner[i][m];
-      if (!std::binary_search(all.begin(), all.end(), jt)) continue;
+      if (closest_partner(i, fixb->partner[i][m]) >= 0) continue;
       end_bridge_to_removed(i, m);
       ended++;
     }
@@ -1447,26 +1509,33 @@ int BridgeEngine::bridge_state(int i, int m, double &gap, double &fc, double &fl
 }
 
 /* ----------------------------------------------------------------------
-   drainage (fix agglomerate): the atoms lose their bridges and free liquid
-   for good; partners keep nothing of those bridges either.  Collective.
+   drainage (fix agglomerate): the owned atoms flagged lose their bridges
+   and free liquid for good; partners keep nothing of those bridges either.
+   The flags reach the partners' ranks by one forward comm (1 double per
+   ghost).  Collective.
 ------------------------------------------------------------------------- */
 
-double BridgeEngine::drain_atoms(const std::vector<tagint> &tags)
+double BridgeEngine::drain_atoms(const std::vector<char> &drain)
 {
-  if (!fixb || liquid_index < 0 || tags.empty()) return 0.0;
+  if (!fixb || liquid_index < 0) return 0.0;
+  ensure_map();
   double *liq = atom->dvector[liquid_index];
-  const int nlocal = atom->nlocal;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const tagint *tag = atom->tag;
-  std::vector<tagint> sorted(tags);
-  std::sort(sorted.begin(), sorted.end());
-  auto drained = [&](tagint t) { return std::binary_search(sorted.begin(), sorted.end(), t); };
+  std::vector<tagint> &flag = fixb->flag;
+  flag.assign(nall, 0);
+  for (int i = 0; i < nlocal; i++) flag[i] = drain[i] ? 1 : 0;
+  fixb->comm_mode = FixCapillaryBridge::COMM_FLAG;
+  CapillaryCompat::forward_comm(comm, fixb);
+  fixb->comm_mode = FixCapillaryBridge::COMM_LIQUID;
 
   double one[2] = {0.0, 0.0};    // liquid removed, bridges removed (counted once)
   for (int i = 0; i < nlocal; i++) {
-    const bool self = drained(tag[i]);
+    const bool self = flag[i] != 0;
     for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
       const tagint jt = fixb->partner[i][m];
-      if (!self && !drained(jt)) continue;
+      const int j = closest_partner(i, jt);
+      if (!self && !(j >= 0 && flag[j])) continue;
       double v;
       fixb->carried[i] -= fixb->share[i][m];    // the partner's share is drained too
       fixb->remove_bridge(i, jt, v);
@@ -1484,6 +1553,7 @@ double BridgeEngine::drain_atoms(const std::vector<tagint> &tags)
   }
   double all[2];
   MPI_Allreduce(one, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  fixb->comm_bytes += (double) sizeof(all);
   fixb->vdrained += all[0];
   fixb->ndrained += (bigint) all[1];
   fixb->update_output();

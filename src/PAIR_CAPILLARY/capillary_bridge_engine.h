@@ -101,9 +101,10 @@ class BridgeEngine : protected Pointers {
   // bridge m of local atom i: partner index (-1 if absent), gap, capillary and
   // lubrication force magnitudes
   int bridge_state(int i, int m, double &gap, double &fc, double &fl);
-  // drainage: the listed atoms (same list on every rank) lose their bridges and
-  // free liquid for good; returns the drained volume.  Collective.
-  double drain_atoms(const std::vector<tagint> &tags);
+  // drainage: the owned atoms i with drain[i] != 0 lose their bridges and free liquid
+  // for good, and their partners the records of those bridges; returns the drained
+  // volume (all ranks).  Collective.
+  double drain_atoms(const std::vector<char> &drain);
   double memory_usage() const;
 
  private:
@@ -154,10 +155,23 @@ class BridgeEngine : protected Pointers {
   int keep_link(int i, int j) const;
 
   // ---- per step ----
-  std::vector<Capillary::Event<tagint>> rupt, cand;
+  struct Rupture {
+    int i, j;    // the link's owned atom (the lower ID) and the partner's index
+  };
+  struct Candidate {
+    int i, j;              // i owned, j owned or ghost
+    double v, si, sj;      // volume, shares of i and j
+  };
+  std::vector<Rupture> rupt;
+  std::vector<Candidate> cand;
+  std::vector<Capillary::LedgerEntry<tagint>> ledger;    // this step's, of owned atoms
+  int initial_pass;      // 1 while the initial distribution is resolved (no round limit)
+  int max_rounds;        // the most rounds a step has needed
+  int rounds_warned;
+  static constexpr int MAX_ROUNDS = 32;
   std::vector<int> ruptured;             // indices of links that ruptured this step
   std::vector<int> deferred;             // links whose force waits for the events
-  std::vector<tagint> missing_tags;      // bridge partners not among the ghosts
+  int missing_partner;                   // 1: a bridge partner is not among the ghosts
   std::pair<tagint, tagint> nonfinite;   // lowest-ID bridge with a non-finite gap or velocity
   void setup_liquid();
   void follow_renumbering();

@@ -1,99 +1,99 @@
 /* -*- c++ -*- ----------------------------------------------------------
    CAPILLARY: wet granular contacts for LAMMPS.
 
-   The event ledger: one step's bridge ruptures and candidate bridges, from
-   every rank, resolved into the bridges that form.  Pure C++ (no LAMMPS,
-   no MPI): the engine gathers the events, this decides.
+   The payment rule for new bridges, as each atom applies it.  Pure C++ (no
+   LAMMPS, no MPI): the engine gathers each owned atom's candidate bridges
+   (its ledger) and carries the declarations between ranks.
 
-   The rule (doc/design.md, "Events"): events are ordered by their pair of
-   IDs, so the decision does not depend on the decomposition.  Ruptures
-   return each atom's share to its free liquid first; then candidates form
-   greedily in ID order while both atoms can pay their share.
+   The rule (doc/design.md, "Events"): the candidates of a step are taken in
+   the order of their pair of IDs; one forms if both atoms can still pay
+   their share, from their free liquid after this step's ruptures.  Seen
+   from one atom, that is its candidates in partner-ID order.  It is
+   reached in rounds: in each, an atom declares the candidates it is ready
+   to decide, with whether it can pay:
+     - an atom that can pay all its open candidates declares them all
+       (its order cannot matter);
+     - any other atom declares only its first open candidate.
+   A candidate declared by both of its atoms is decided.  The candidate with
+   the smallest pair of IDs still open is always declared by both, so every
+   round decides at least one; the outcome is that of the sequential rule,
+   whatever the decomposition and whatever the order of arrival.
 ------------------------------------------------------------------------- */
 
 #ifndef CAPILLARY_EVENTS_H
 #define CAPILLARY_EVENTS_H
 
 #include <algorithm>
-#include <utility>
 #include <vector>
 
 namespace Capillary {
 
-template <class Tag> struct Event {
-  Tag lo, hi;                  // the two atom IDs, lo < hi
-  double v;                    // bridge volume
-  double share_lo, share_hi;   // what each atom pays (candidate) or gets back (rupture)
-  double liq_lo, liq_hi;       // free liquid of each atom before this step (candidates)
-  bool operator<(const Event &o) const { return lo < o.lo || (lo == o.lo && hi < o.hi); }
-  bool same_pair(const Event &o) const { return lo == o.lo && hi == o.hi; }
+// one candidate bridge in the ledger of one of its atoms
+template <class Tag> struct LedgerEntry {
+  int i, j;        // the atom's and the partner's indices (the engine's business)
+  Tag partner;     // the other atom's ID
+  double share;    // what this atom pays if the bridge forms
+  double v;        // the bridge's volume
+  char open;       // not yet decided
+  char mine, mine_pays;        // declared by this atom this round, and whether it can pay
+  char theirs, theirs_pays;    // declared by the partner this round, and whether it can pay
+  // ledgers of several atoms in one array: by atom, then by partner
+  bool operator<(const LedgerEntry &o) const
+  {
+    return i < o.i || (i == o.i && partner < o.partner);
+  }
+  bool same(const LedgerEntry &o) const { return i == o.i && partner == o.partner; }
 };
 
-// packed as doubles for the MPI gather (IDs below 2^53 are exact)
-constexpr int EVENT_DOUBLES = 7;
-
-template <class Tag> void pack_event(std::vector<double> &buf, const Event<Tag> &e)
+template <class Tag> LedgerEntry<Tag> ledger_entry(int i, int j, Tag partner, double share, double v)
 {
-  const double d[EVENT_DOUBLES] = {(double) e.lo, (double) e.hi, e.v, e.share_lo, e.share_hi,
-                                   e.liq_lo, e.liq_hi};
-  buf.insert(buf.end(), d, d + EVENT_DOUBLES);
+  return {i, j, partner, share, v, 1, 0, 0, 0, 0};
 }
 
-template <class Tag> std::vector<Event<Tag>> unpack_events(const std::vector<double> &buf)
+// sorts ledgers (by atom, then partner) and removes repeats: a pair can be proposed from
+// both of its ranks, or through two images
+template <class Tag> void sort_ledgers(std::vector<LedgerEntry<Tag>> &e)
 {
-  std::vector<Event<Tag>> ev(buf.size() / EVENT_DOUBLES);
-  for (size_t k = 0; k < ev.size(); k++) {
-    const double *b = &buf[k * EVENT_DOUBLES];
-    ev[k] = {(Tag) b[0], (Tag) b[1], b[2], b[3], b[4], b[5], b[6]};
-  }
-  return ev;
+  std::sort(e.begin(), e.end());
+  e.erase(std::unique(e.begin(), e.end(),
+                      [](const LedgerEntry<Tag> &a, const LedgerEntry<Tag> &b) { return a.same(b); }),
+          e.end());
 }
 
-// Sorts both lists (ruptures by pair; candidates by pair, duplicates removed: a pair
-// can be proposed from both sides) and returns the candidates that form, in order.
-template <class Tag>
-std::vector<Event<Tag>> resolve_formation(std::vector<Event<Tag>> &rupt,
-                                          std::vector<Event<Tag>> &cand)
+// this round's declarations of an atom with free liquid `liquid` (its n entries, sorted by
+// partner): all its open entries if it can pay for all of them, else its first open
+// entry.  Returns how many it declared.
+template <class Tag> int declare(LedgerEntry<Tag> *e, int n, double liquid)
 {
-  std::sort(rupt.begin(), rupt.end());
-  std::sort(cand.begin(), cand.end());
-  cand.erase(std::unique(cand.begin(), cand.end(),
-                         [](const Event<Tag> &a, const Event<Tag> &b) { return a.same_pair(b); }),
-             cand.end());
-  // the ledger: free liquid of every atom that wants a new bridge, sorted by ID
-  std::vector<std::pair<Tag, double>> ledger;
-  ledger.reserve(2 * cand.size());
-  for (const auto &e : cand) {
-    ledger.emplace_back(e.lo, e.liq_lo);
-    ledger.emplace_back(e.hi, e.liq_hi);
-  }
-  auto by_id = [](const std::pair<Tag, double> &a, const std::pair<Tag, double> &b) {
-    return a.first < b.first;
-  };
-  std::stable_sort(ledger.begin(), ledger.end(), by_id);
-  ledger.erase(std::unique(ledger.begin(), ledger.end(),
-                           [](const std::pair<Tag, double> &a, const std::pair<Tag, double> &b) {
-                             return a.first == b.first;
-                           }),
-               ledger.end());
-  auto account = [&](Tag t) -> double * {
-    auto it = std::lower_bound(ledger.begin(), ledger.end(), std::make_pair(t, 0.0), by_id);
-    return (it != ledger.end() && it->first == t) ? &it->second : nullptr;
-  };
-  for (const auto &e : rupt) {
-    if (double *a = account(e.lo)) *a += e.share_lo;
-    if (double *b = account(e.hi)) *b += e.share_hi;
-  }
-  std::vector<Event<Tag>> formed;
-  for (const auto &e : cand) {
-    double &llo = *account(e.lo), &lhi = *account(e.hi);
-    if (llo >= e.share_lo && lhi >= e.share_hi) {
-      llo -= e.share_lo;
-      lhi -= e.share_hi;
-      formed.push_back(e);
+  double need = 0.0;
+  int nopen = 0;
+  for (int k = 0; k < n; k++)
+    if (e[k].open) {
+      need += e[k].share;
+      nopen++;
     }
+  if (nopen == 0) return 0;
+  const bool rich = liquid >= need;
+  for (int k = 0; k < n; k++) {
+    if (!e[k].open) continue;
+    e[k].mine = 1;
+    e[k].mine_pays = rich || liquid >= e[k].share;
+    if (!rich) return 1;
   }
-  return formed;
+  return nopen;
+}
+
+// after the exchange: an entry both atoms declared is decided; returns 1 if it forms.
+// The declarations are cleared for the next round.
+template <class Tag> int decide(LedgerEntry<Tag> &e)
+{
+  int forms = 0;
+  if (e.open && e.mine && e.theirs) {
+    e.open = 0;
+    forms = e.mine_pays && e.theirs_pays;
+  }
+  e.mine = e.theirs = 0;
+  return forms;
 }
 
 }    // namespace Capillary

@@ -11,6 +11,8 @@
      forward_comm(comm, fix)    Comm::forward_comm_fix(Fix *) in 2021,
                                 Comm::forward_comm(Fix *) since 2022
      reverse_comm(comm, fix)    likewise for reverse_comm
+     reverse_comm_variable(...) Comm::reverse_comm_fix_variable(Fix *) in 2021,
+                                Comm::reverse_comm_variable(Fix *) since 2022
      minimum_image(domain, d)   Domain::minimum_image(FLERR, ...) since 2025/26
      min_user_multi_cutoff(...) comm_modify cutoff/multi; cutoff/multi/old in 2021 only
      granular_contact(...)      the contact model LAMMPS parsed for a type pair:
@@ -60,6 +62,20 @@ auto reverse_comm_impl(C *c, F *f, First) -> decltype(c->reverse_comm(f), void()
 }
 template <class C, class F> void reverse_comm_impl(C *c, F *f, Second) { c->reverse_comm_fix(f); }
 template <class C, class F> void reverse_comm(C *c, F *f) { reverse_comm_impl(c, f, First()); }
+
+template <class C, class F>
+auto reverse_comm_variable_impl(C *c, F *f, First) -> decltype(c->reverse_comm_variable(f), void())
+{
+  c->reverse_comm_variable(f);
+}
+template <class C, class F> void reverse_comm_variable_impl(C *c, F *f, Second)
+{
+  c->reverse_comm_fix_variable(f);
+}
+template <class C, class F> void reverse_comm_variable(C *c, F *f)
+{
+  reverse_comm_variable_impl(c, f, First());
+}
 
 template <class D>
 auto minimum_image_impl(D *d, double *dx, First)

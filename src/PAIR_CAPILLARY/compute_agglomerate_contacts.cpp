@@ -85,6 +85,8 @@ void ComputeAgglomerateContacts::init()
 void ComputeAgglomerateContacts::compute_vector()
 {
   invoked_vector = update->ntimestep;
+  // the ghosts' membership, from their owners (1 double per ghost)
+  fixagg->share_membership();
   Pair *pair = engine->pair();
   NeighList *list = pair->list;
   const FixCapillaryBridge *fixb = engine->store();
@@ -101,7 +103,7 @@ void ComputeAgglomerateContacts::compute_vector()
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    const bool iin = fixagg->is_member(tag[i]);
+    const bool iin = fixagg->is_member(i);
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -113,7 +115,7 @@ void ComputeAgglomerateContacts::compute_vector()
       const double rsq = dx * dx + dy * dy + dz * dz;
       const double radsum = radius[i] + radius[j];
       if (rsq >= radsum * radsum) continue;
-      const bool jin = fixagg->is_member(tag[j]);
+      const bool jin = fixagg->is_member(j);
       if (iin == jin) continue;
       const int dry = iin ? j : i;
       if (liq[dry] > 0.0 || fixb->nbridge[dry] > 0) continue;

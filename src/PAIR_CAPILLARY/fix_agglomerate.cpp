@@ -22,33 +22,50 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <queue>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-// values gathered per wet particle: ID, wrapped x, unwrapped x, mass, radius
-constexpr int NODE_SIZE = 9;
+// rendezvous of component sizes: (label, number of this rank's nodes with it)
+struct LabelCount {
+  tagint label;
+  bigint count;
+};
+// what the rendezvous ranks find: the largest component (ties: the lowest label), the
+// number of components of two nodes or more
+struct SizeSummary {
+  bigint best_size;
+  tagint best_label;
+  bigint nclusters;
+};
 
-// gather variable-length blocks of doubles from every rank, in rank order
-std::vector<double> allgather(const std::vector<double> &mine, MPI_Comm world, int nprocs)
+int sum_sizes(int n, char *inbuf, int &flag, int *& /*procs*/, char *& /*outbuf*/, void *ptr)
 {
-  int n = static_cast<int>(mine.size());
-  std::vector<int> counts(nprocs), displs(nprocs, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
-  std::vector<double> all(displs[nprocs - 1] + counts[nprocs - 1]);
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                 MPI_DOUBLE, world);
-  return all;
+  auto *lc = reinterpret_cast<LabelCount *>(inbuf);
+  std::sort(lc, lc + n, [](const LabelCount &a, const LabelCount &b) { return a.label < b.label; });
+  auto *res = static_cast<SizeSummary *>(ptr);
+  for (int k = 0; k < n;) {
+    bigint size = 0;
+    int e = k;
+    while (e < n && lc[e].label == lc[k].label) size += lc[e++].count;
+    if (size >= 2) res->nclusters++;
+    if (size > res->best_size || (size == res->best_size && lc[k].label < res->best_label)) {
+      res->best_size = size;
+      res->best_label = lc[k].label;
+    }
+    k = e;
+  }
+  flag = 0;    // nothing goes back
+  return 0;
 }
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), state(nullptr), inagg(nullptr)
+    Fix(lmp, narg, arg), pair(nullptr), state(nullptr), inagg(nullptr), comm_mode(COMM_LABEL),
+    bytes(0.0)
 {
   if (narg < 4) error->all(FLERR, "Illegal fix agglomerate command: expected 'fix ID group agglomerate N'");
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -75,6 +92,7 @@ FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
   restart_peratom = 1;
   maxexchange = 2;
+  comm_forward = 4;
 
   vector_flag = 1;
   size_vector = NOUT;
@@ -149,126 +167,146 @@ void FixAgglomerate::end_of_step()
 }
 
 /* ----------------------------------------------------------------------
-   the analysis, every N steps.  Every rank gathers the wet particles of
-   the group and every bridge, and runs the same deterministic search, so
-   membership and geometry are identical on all ranks and do not depend on
-   the number of ranks.  Cost: O(wet particles + bridges) of communication.
+   the analysis, every N steps, distributed (doc/design.md, "Following the
+   agglomerate"):
+     1. nodes: the owned wet atoms of the group; links: their bridges;
+     2. components by label propagation: each node takes the lowest atom ID
+        it is linked to, rank by rank, with forward comm of labels and
+        lattice shifts until no label changes anywhere (one reduction per
+        round; the rounds grow with the number of subdomains a cluster
+        spans, not with the system);
+     3. component sizes meet on ranks chosen by label (comm->rendezvous),
+        which give the largest (ties: the lowest label);
+     4. counters, drainage and geometry from reductions of a few sums.
+   Membership and counters depend on IDs only, never on the decomposition.
 ------------------------------------------------------------------------- */
 
 void FixAgglomerate::analyse()
 {
   FixCapillaryBridge *fixb = pair->store();
+  pair->ensure_map();
   const double *liq = atom->dvector[fixb->liquid_index];
-  const int nlocal = atom->nlocal;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const int *mask = atom->mask;
   const tagint *tag = atom->tag;
   double **x = atom->x;
   const imageint *image = atom->image;
   const double *rmass = atom->rmass;
   const double *radius = atom->radius;
+  bytes = 0.0;
 
-  // 1. gather nodes (wet particles of the group) and edges (each bridge once,
-  //    from its lower-ID atom)
-  std::vector<double> mynodes, myedges;
+  // 1. nodes and their links (to the closest image of each partner)
+  label.assign(nall, 0);
+  shift.assign(3 * (size_t) nall, 0);
+  bigint mynodes = 0;
   for (int i = 0; i < nlocal; i++) {
-    for (int m = 0; m < fixb->nbridge[i]; m++) {
-      if (fixb->partner[i][m] > tag[i]) {
-        myedges.push_back((double) tag[i]);
-        myedges.push_back((double) fixb->partner[i][m]);
-      }
-    }
     if (!(mask[i] & groupbit)) continue;
     if (liq[i] <= 0.0 && fixb->nbridge[i] == 0) continue;
     if (initialised && state[i] == NEW_ATOM) continue;    // never a member: not a node
-    double xu[3];
-    domain->unmap(x[i], image[i], xu);
-    const double rec[NODE_SIZE] = {(double) tag[i], x[i][0], x[i][1], x[i][2], xu[0], xu[1],
-                                   xu[2], rmass[i], radius[i]};
-    mynodes.insert(mynodes.end(), rec, rec + NODE_SIZE);
+    label[i] = tag[i];
+    // the root of each component starts from its unwrapped position
+    shift[3 * i] = (image[i] & IMGMASK) - IMGMAX;
+    shift[3 * i + 1] = (image[i] >> IMGBITS & IMGMASK) - IMGMAX;
+    shift[3 * i + 2] = (image[i] >> IMG2BITS) - IMGMAX;
+    mynodes++;
   }
-  std::vector<double> nodebuf = allgather(mynodes, world, comm->nprocs);
-  std::vector<double> edgebuf = allgather(myedges, world, comm->nprocs);
-
-  const int n = static_cast<int>(nodebuf.size() / NODE_SIZE);
-  if (!initialised && n == 0)
+  std::vector<int> first(nlocal + 1, 0), adj;
+  for (int i = 0; i < nlocal; i++) {
+    if (label[i] != 0)
+      for (int m = 0; m < fixb->nbridge[i]; m++) {
+        const int j = pair->closest_partner(i, fixb->partner[i][m]);
+        if (j >= 0) adj.push_back(j);
+      }
+    first[i + 1] = (int) adj.size();
+  }
+  bigint nnodes = 0;
+  MPI_Allreduce(&mynodes, &nnodes, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (!initialised && nnodes == 0)
     error->all(FLERR, "fix agglomerate: group {} has no wet particle (no atom with d_liquid > 0 "
                "or a bridge)", group->names[igroup]);
 
-  // nodes in ID order, so that the result is the same for any decomposition
-  std::vector<int> order(n);
-  for (int k = 0; k < n; k++) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return nodebuf[a * NODE_SIZE] < nodebuf[b * NODE_SIZE]; });
-  std::vector<tagint> ids(n);
-  for (int k = 0; k < n; k++) ids[k] = (tagint) nodebuf[order[k] * NODE_SIZE];
-  auto node = [&](int k) { return &nodebuf[order[k] * NODE_SIZE]; };
-  auto index_of = [&](tagint t) {
-    auto it = std::lower_bound(ids.begin(), ids.end(), t);
-    return (it != ids.end() && *it == t) ? static_cast<int>(it - ids.begin()) : -1;
-  };
-
-  const bigint nedge_all = (bigint) (edgebuf.size() / 2);
-  std::vector<std::pair<int, int>> edges;
-  for (bigint e = 0; e < nedge_all; e++) {
-    const int a = index_of((tagint) edgebuf[2 * e]);
-    const int b = index_of((tagint) edgebuf[2 * e + 1]);
-    if (a >= 0 && b >= 0) edges.emplace_back(a, b);
+  // 2. label propagation; a link to an atom that is not a node (label 0) is ignored
+  int rounds = 0;
+  for (;;) {
+    comm_mode = COMM_LABEL;
+    CapillaryCompat::forward_comm(comm, this);
+    const int changed = Capillary::relax_labels(nlocal, first, adj, label, shift);
+    rounds++;
+    int any = 0;
+    MPI_Allreduce(&changed, &any, 1, MPI_INT, MPI_MAX, world);
+    bytes += sizeof(int);
+    if (!any) break;
   }
-  std::sort(edges.begin(), edges.end());
 
-  // 2. connected components; the agglomerate is the largest (ties: the one
-  //    with the smallest atom ID)
-  std::vector<int> label = Capillary::components(n, edges);
-  std::vector<int> size(n, 0);
-  for (int k = 0; k < n; k++) size[label[k]]++;
-  int best = -1, ncluster = 0;
-  for (int k = 0; k < n; k++) {
-    if (label[k] != k) continue;
-    if (size[k] >= 2) ncluster++;
-    if (best < 0 || size[k] > size[best]) best = k;
+  // 3. component sizes, summed where their labels meet
+  std::vector<LabelCount> counts;
+  {
+    std::vector<tagint> mine;
+    for (int i = 0; i < nlocal; i++)
+      if (label[i] != 0) mine.push_back(label[i]);
+    std::sort(mine.begin(), mine.end());
+    for (size_t k = 0; k < mine.size();) {
+      size_t e = k;
+      while (e < mine.size() && mine[e] == mine[k]) e++;
+      counts.push_back({mine[k], (bigint) (e - k)});
+      k = e;
+    }
   }
-  members.clear();
-  std::vector<tagint> outside;
-  for (int k = 0; k < n; k++) {
-    if (best >= 0 && label[k] == best) members.push_back(ids[k]);
-    else outside.push_back(ids[k]);
-  }
-  auto is_in = [](const std::vector<tagint> &v, tagint t) {
-    return std::binary_search(v.begin(), v.end(), t);
-  };
+  std::vector<int> procs(counts.size());
+  for (size_t k = 0; k < counts.size(); k++)
+    procs[k] = (int) ((unsigned long long) counts[k].label * 2654435761ULL % comm->nprocs);
+  SizeSummary found = {0, MAXTAGINT, 0};
+  char *none = nullptr;
+  comm->rendezvous(0, (int) counts.size(), reinterpret_cast<char *>(counts.data()),
+                   sizeof(LabelCount), 0, procs.data(), sum_sizes, 0, none, sizeof(LabelCount),
+                   &found);
+  bytes += (double) counts.size() * sizeof(LabelCount);
+  bigint best_size = 0, ncluster = 0;
+  MPI_Allreduce(&found.best_size, &best_size, 1, MPI_LMP_BIGINT, MPI_MAX, world);
+  tagint mylabel = (found.best_size == best_size) ? found.best_label : MAXTAGINT, best = 0;
+  MPI_Allreduce(&mylabel, &best, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  MPI_Allreduce(&found.nclusters, &ncluster, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  bytes += 2 * sizeof(bigint) + sizeof(tagint);
+  if (best_size == 0) best = 0;
+  const bigint noutside = nnodes - best_size;
 
-  // 3. bookkeeping: initial sets, particles that left, drainage
+  // 4. membership, particles that left, drainage
+  for (int i = 0; i < nlocal; i++) inagg[i] = (best != 0 && label[i] == best) ? 1.0 : 0.0;
   if (!initialised) {
     liquid0 = fixb->compute_vector(1) + fixb->compute_vector(2);
     vdrained0 = fixb->vdrained;
-    nwet0 = (bigint) members.size();
-    for (int i = 0; i < nlocal; i++) state[i] = is_in(members, tag[i]) ? 1.0 : 0.0;
-    if (!outside.empty() && comm->me == 0)
+    nwet0 = best_size;
+    for (int i = 0; i < nlocal; i++) state[i] = inagg[i];
+    if (noutside > 0 && comm->me == 0)
       error->warning(FLERR, "fix agglomerate: {} wet particles are not linked to the agglomerate "
-                     "at the start; {}", outside.size(),
+                     "at the start; {}", noutside,
                      drain ? "their liquid is drained" : "they are not counted as its members");
   } else {
     bigint one = 0;
     for (int i = 0; i < nlocal; i++) {
-      if (state[i] == 1.0 && !is_in(members, tag[i])) {
+      if (state[i] == 1.0 && inagg[i] == 0.0) {
         state[i] = 2.0;
         one++;
       }
     }
     bigint all = 0;
     MPI_Allreduce(&one, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    bytes += sizeof(bigint);
     nlost += all;
   }
-  if (drain && !outside.empty()) pair->drain_atoms(outside);
-
-  // bridges now: every bridge in the system, minus those just drained
-  bigint nbond = 0;
-  for (bigint e = 0; e < nedge_all; e++) {
-    if (drain && (is_in(outside, (tagint) edgebuf[2 * e]) ||
-                  is_in(outside, (tagint) edgebuf[2 * e + 1])))
-      continue;
-    nbond++;
+  if (drain && noutside > 0) {
+    std::vector<char> out(nlocal, 0);
+    for (int i = 0; i < nlocal; i++) out[i] = (label[i] != 0 && inagg[i] == 0.0);
+    pair->drain_atoms(out);
   }
+
+  // bridges now (those just drained are gone), each counted by its lower-ID atom
+  bigint nbond = 0, mybonds = 0;
+  for (int i = 0; i < nlocal; i++)
+    for (int m = 0; m < fixb->nbridge[i]; m++)
+      if (fixb->partner[i][m] > tag[i]) mybonds++;
+  MPI_Allreduce(&mybonds, &nbond, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  bytes += sizeof(bigint);
   const bigint lost_now = fixb->nruptured + fixb->ndrained;
   if (!initialised) {
     nbond0 = nbond;
@@ -277,102 +315,79 @@ void FixAgglomerate::analyse()
     initialised = 1;
   }
 
-  // 4. geometry of the agglomerate: positions made contiguous across
-  //    periodic boundaries by walking the bridges with the minimum image
-  //    convention, starting from the unwrapped position of its lowest ID
-  const int nm = static_cast<int>(members.size());
+  // 5. geometry: member positions x + shift . box vectors are contiguous across periodic
+  //    boundaries (the component's lowest ID at its unwrapped position); centre of mass,
+  //    then the gyration tensor about it (two reductions)
+  const double *h = domain->h;
+  auto contiguous = [&](int i, double c[3]) {
+    const int *s = &shift[3 * i];
+    c[0] = x[i][0] + h[0] * s[0] + h[5] * s[1] + h[4] * s[2];
+    c[1] = x[i][1] + h[1] * s[1] + h[3] * s[2];
+    c[2] = x[i][2] + h[2] * s[2];
+  };
   double com[3] = {com_prev[0], com_prev[1], com_prev[2]};
   double long_axis = 0.0, mean_diam = 0.0;
-  if (nm > 0) {
-    std::vector<int> first(n + 1, 0), adj;
-    for (const auto &e : edges)
-      if (label[e.first] == best) {
-        first[e.first + 1]++;
-        first[e.second + 1]++;
-      }
-    for (int k = 0; k < n; k++) first[k + 1] += first[k];
-    adj.resize(first[n]);
-    std::vector<int> fill(first.begin(), first.end() - 1);
-    for (const auto &e : edges)
-      if (label[e.first] == best) {
-        adj[fill[e.first]++] = e.second;
-        adj[fill[e.second]++] = e.first;
-      }
-
-    std::vector<double> pos(3 * n, 0.0);
-    std::vector<char> seen(n, 0);
-    std::queue<int> todo;
-    const double *r0 = node(best);
-    for (int d = 0; d < 3; d++) pos[3 * best + d] = r0[4 + d];
-    seen[best] = 1;
-    todo.push(best);
-    while (!todo.empty()) {
-      const int u = todo.front();
-      todo.pop();
-      for (int a = first[u]; a < first[u + 1]; a++) {
-        const int v = adj[a];
-        if (seen[v]) continue;
-        double dx[3];
-        for (int d = 0; d < 3; d++) dx[d] = node(v)[1 + d] - node(u)[1 + d];
-        CapillaryCompat::minimum_image(domain, dx);
-        for (int d = 0; d < 3; d++) pos[3 * v + d] = pos[3 * u + d] + dx[d];
-        seen[v] = 1;
-        todo.push(v);
-      }
+  if (best_size > 0) {
+    double one[4] = {0.0, 0.0, 0.0, 0.0}, all[4];
+    for (int i = 0; i < nlocal; i++) {
+      if (inagg[i] == 0.0) continue;
+      double c[3];
+      contiguous(i, c);
+      one[0] += rmass[i];
+      for (int d = 0; d < 3; d++) one[1 + d] += rmass[i] * c[d];
     }
+    MPI_Allreduce(one, all, 4, MPI_DOUBLE, MPI_SUM, world);
+    bytes += sizeof(one);
+    const double mtot = all[0];
+    double c0[3];
+    for (int d = 0; d < 3; d++) c0[d] = all[1 + d] / mtot;
 
-    double mtot = 0.0, c[3] = {0.0, 0.0, 0.0};
-    for (int k = 0; k < n; k++) {
-      if (label[k] != best) continue;
-      const double m = node(k)[7];
-      mtot += m;
-      for (int d = 0; d < 3; d++) c[d] += m * pos[3 * k + d];
-    }
-    for (int d = 0; d < 3; d++) c[d] /= mtot;
-
-    // keep the centre of mass continuous in time: a change of the starting
-    // atom may shift the whole cluster by a box vector
-    double shift[3] = {0.0, 0.0, 0.0};
+    // keep the centre of mass continuous in time: a change of the lowest member ID
+    // may shift the whole cluster by a box vector
+    double cshift[3] = {0.0, 0.0, 0.0};
     if (have_com) {
-      double delta[3] = {c[0] - com_prev[0], c[1] - com_prev[1], c[2] - com_prev[2]};
+      double delta[3] = {c0[0] - com_prev[0], c0[1] - com_prev[1], c0[2] - com_prev[2]};
       double lamda[3];
-      const double *hi = domain->h_inv, *h = domain->h;
+      const double *hi = domain->h_inv;
       lamda[0] = hi[0] * delta[0] + hi[5] * delta[1] + hi[4] * delta[2];
       lamda[1] = hi[1] * delta[1] + hi[3] * delta[2];
       lamda[2] = hi[2] * delta[2];
       const int per[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
       double nl[3];
       for (int d = 0; d < 3; d++) nl[d] = per[d] ? std::round(lamda[d]) : 0.0;
-      shift[0] = -(h[0] * nl[0] + h[5] * nl[1] + h[4] * nl[2]);
-      shift[1] = -(h[1] * nl[1] + h[3] * nl[2]);
-      shift[2] = -h[2] * nl[2];
+      cshift[0] = -(h[0] * nl[0] + h[5] * nl[1] + h[4] * nl[2]);
+      cshift[1] = -(h[1] * nl[1] + h[3] * nl[2]);
+      cshift[2] = -h[2] * nl[2];
     }
-    for (int d = 0; d < 3; d++) com[d] = c[d] + shift[d];
+    for (int d = 0; d < 3; d++) com[d] = c0[d] + cshift[d];
 
-    // gyration tensor of the union of the member spheres: centres plus each
-    // sphere's own r^2/5 (mass-weighted)
-    double g[9] = {0.0};
-    for (int k = 0; k < n; k++) {
-      if (label[k] != best) continue;
-      const double m = node(k)[7], r = node(k)[8];
-      double dr[3];
-      for (int d = 0; d < 3; d++) dr[d] = pos[3 * k + d] - c[d];
-      for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) g[3 * a + b] += m * dr[a] * dr[b];
-      for (int a = 0; a < 3; a++) g[4 * a] += m * 0.2 * r * r;
+    // gyration tensor of the union of the member spheres: centres plus each sphere's
+    // own r^2/5 (mass-weighted)
+    double g[9] = {0.0}, gall[9];
+    for (int i = 0; i < nlocal; i++) {
+      if (inagg[i] == 0.0) continue;
+      double c[3], dr[3];
+      contiguous(i, c);
+      for (int d = 0; d < 3; d++) dr[d] = c[d] - c0[d];
+      const double m = rmass[i], r = radius[i];
+      for (int p = 0; p < 3; p++)
+        for (int q = 0; q < 3; q++) g[3 * p + q] += m * dr[p] * dr[q];
+      for (int p = 0; p < 3; p++) g[4 * p] += m * 0.2 * r * r;
     }
-    for (double &v : g) v /= mtot;
-    Capillary::equivalent_ellipsoid(g, long_axis, mean_diam);
+    MPI_Allreduce(g, gall, 9, MPI_DOUBLE, MPI_SUM, world);
+    bytes += sizeof(g);
+    for (double &v : gall) v /= mtot;
+    Capillary::equivalent_ellipsoid(gall, long_axis, mean_diam);
     for (int d = 0; d < 3; d++) com_prev[d] = com[d];
     have_com = 1;
   }
 
-  // 5. per-atom membership and the outputs
-  for (int i = 0; i < nlocal; i++) inagg[i] = is_in(members, tag[i]) ? 1.0 : 0.0;
-
+  // 6. the outputs; the busiest rank's bytes (this reduction's own 8 not counted)
+  double bmax = 0.0;
+  MPI_Allreduce(&bytes, &bmax, 1, MPI_DOUBLE, MPI_MAX, world);
   const bigint formed = fixb->nformed - formed0;
   const bigint lostb = lost_now - lost0;
-  out[NAGG] = nm;
+  out[NAGG] = (double) best_size;
   out[NWET0] = nwet0;
   out[NBOND] = nbond;
   out[NBOND0] = nbond0;
@@ -388,9 +403,53 @@ void FixAgglomerate::analyse()
   out[COMX] = com[0];
   out[COMY] = com[1];
   out[COMZ] = com[2];
-  out[NCLUSTER] = ncluster;
+  out[NCLUSTER] = (double) ncluster;
   out[LIQUID0] = liquid0;
+  out[ROUNDS] = rounds;
+  out[BYTES] = bmax;
   last_analysis = update->ntimestep;
+}
+
+/* ----------------------------------------------------------------------
+   forward comm: labels and lattice shifts during the analysis (a ghost's
+   shift is its owner's less the image it is: x_ghost = x_owner + pbc . box),
+   or the membership flags for compute agglomerate/contacts
+------------------------------------------------------------------------- */
+
+int FixAgglomerate::pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc)
+{
+  int m = 0;
+  if (comm_mode == COMM_MEMBER) {
+    for (int k = 0; k < n; k++) buf[m++] = inagg[list[k]];
+  } else {
+    for (int k = 0; k < n; k++) {
+      const int j = list[k];
+      buf[m++] = ubuf(label[j]).d;
+      for (int d = 0; d < 3; d++) buf[m++] = shift[3 * j + d] - (pbc_flag ? pbc[d] : 0);
+    }
+  }
+  bytes += (double) m * sizeof(double);
+  return m;
+}
+
+void FixAgglomerate::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  if (comm_mode == COMM_MEMBER) {
+    for (int i = first; i < first + n; i++) inagg[i] = buf[m++];
+    return;
+  }
+  for (int i = first; i < first + n; i++) {
+    label[i] = (tagint) ubuf(buf[m++]).i;
+    for (int d = 0; d < 3; d++) shift[3 * i + d] = static_cast<int>(buf[m++]);
+  }
+}
+
+void FixAgglomerate::share_membership()
+{
+  comm_mode = COMM_MEMBER;
+  CapillaryCompat::forward_comm(comm, this);
+  comm_mode = COMM_LABEL;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -400,10 +459,6 @@ double FixAgglomerate::compute_vector(int n)
   return out[n];
 }
 
-bool FixAgglomerate::is_member(tagint t) const
-{
-  return std::binary_search(members.begin(), members.end(), t);
-}
 
 /* ----------------------------------------------------------------------
    per-atom state moves with the atoms and goes to restart files
@@ -500,5 +555,6 @@ int FixAgglomerate::maxsize_restart()
 
 double FixAgglomerate::memory_usage()
 {
-  return 2.0 * atom->nmax * sizeof(double) + members.capacity() * sizeof(tagint);
+  return 2.0 * atom->nmax * sizeof(double) + label.capacity() * sizeof(tagint) +
+      shift.capacity() * sizeof(int);
 }

@@ -47,15 +47,18 @@ class FixAgglomerate : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
   double memory_usage() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
 
-  // for compute agglomerate/contacts: membership by atom ID, valid for
-  // owned and ghost atoms alike (the member list is global)
-  bool is_member(tagint t) const;
+  // for compute agglomerate/contacts: membership of owned and ghost atoms at the last
+  // analysis; share_membership() (collective) gives the ghosts their owners' flags
+  void share_membership();
+  bool is_member(int i) const { return inagg[i] > 0.5; }
 
   // indices of the global vector (0-based here, 1-based in f_ID[k])
   enum {
     NAGG, NWET0, NBOND, NBOND0, NBOND_LOST, NBOND_FORMED, NLOST, MB, ME, MG, LONG_AXIS,
-    MEAN_DIAM, VDRAINED, COMX, COMY, COMZ, NCLUSTER, LIQUID0, NOUT
+    MEAN_DIAM, VDRAINED, COMX, COMY, COMZ, NCLUSTER, LIQUID0, ROUNDS, BYTES, NOUT
   };
 
  private:
@@ -65,7 +68,15 @@ class FixAgglomerate : public Fix {
                                  // 3 created after the start (NEW_ATOM)
   static constexpr double NEW_ATOM = 3.0;
   double *inagg;                 // per atom output: 1 in the agglomerate, else 0
-  std::vector<tagint> members;   // sorted IDs of the agglomerate, same on every rank
+
+  // the analysis' per-atom scratch, owned and ghost atoms: component label (the lowest
+  // ID of the component, 0 for atoms that are not nodes) and the lattice shift that
+  // makes the component contiguous (position x + shift . box vectors)
+  std::vector<tagint> label;
+  std::vector<int> shift;
+  enum { COMM_LABEL, COMM_MEMBER };
+  int comm_mode;
+  double bytes;                  // packed by this rank in the current analysis
 
   // global state, identical on every rank, written to restart
   int initialised;

@@ -24,7 +24,8 @@ using namespace FixConst;
 
 FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr), share(nullptr),
-    carried(nullptr), selftag(nullptr), comm_selftag(0), nbridge_out(nullptr), leaving(nullptr),
+    carried(nullptr), selftag(nullptr), comm_mode(COMM_LIQUID), comm_bytes(0.0), comm_steps(0),
+    nbridge_out(nullptr), leaving(nullptr),
     nmax_grown(0)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix CAPILLARY/BRIDGE command: expected 'maxbridge'");
@@ -41,7 +42,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
 
   // global vector: see compute_vector()
   vector_flag = 1;
-  size_vector = 11;
+  size_vector = 13;
   global_freq = 1;
   extvector = 0;
   // per-atom vector: number of bridges
@@ -156,11 +157,19 @@ void FixCapillaryBridge::update_output()
    4 formed, 5 ruptured, 6 drained bridges, 7 drained liquid,
    8 total liquid (bridges + free + drained + removed with atoms),
    9 liquid removed with atoms, 10 bridges ended by the removal of a partner,
-   11 liquid added with new atoms (fix capillary/wet); 8 = initial + 11
+   11 liquid added with new atoms (fix capillary/wet); 8 = initial + 11;
+   12, 13 bytes the liquid model packed for communication per force call
+   in this run, largest rank and mean over ranks
 ------------------------------------------------------------------------- */
 
 double FixCapillaryBridge::compute_vector(int n)
 {
+  if (n >= 11) {
+    const double mine = comm_steps > 0 ? comm_bytes / (double) comm_steps : 0.0;
+    double v;
+    MPI_Allreduce(&mine, &v, 1, MPI_DOUBLE, n == 11 ? MPI_MAX : MPI_SUM, world);
+    return n == 11 ? v : v / comm->nprocs;
+  }
   if (n >= 3 && n <= 5) {
     const bigint c[3] = {nformed, nruptured, ndrained};
     return (double) c[n - 3];
@@ -391,30 +400,112 @@ int FixCapillaryBridge::pack_forward_comm(int n, int *list, double *buf, int /*p
                                           int * /*pbc*/)
 {
   int m = 0;
-  if (comm_selftag) {
+  if (comm_mode == COMM_SELFTAG) {
     for (int k = 0; k < n; k++) buf[m++] = ubuf(selftag[list[k]]).d;
-    return m;
+  } else if (comm_mode == COMM_FLAG) {
+    for (int k = 0; k < n; k++) buf[m++] = ubuf(flag[list[k]]).d;
+  } else {
+    const double *liq = atom->dvector[liquid_index];
+    for (int k = 0; k < n; k++) {
+      const int j = list[k];
+      buf[m++] = liq[j];
+      buf[m++] = nbridge[j];
+    }
   }
-  const double *liq = atom->dvector[liquid_index];
-  for (int k = 0; k < n; k++) {
-    const int j = list[k];
-    buf[m++] = liq[j];
-    buf[m++] = nbridge[j];
-  }
+  comm_bytes += (double) m * sizeof(double);
   return m;
 }
 
 void FixCapillaryBridge::unpack_forward_comm(int n, int first, double *buf)
 {
   int m = 0;
-  if (comm_selftag) {
+  if (comm_mode == COMM_SELFTAG) {
     for (int i = first; i < first + n; i++) selftag[i] = (tagint) ubuf(buf[m++]).i;
+    return;
+  }
+  if (comm_mode == COMM_FLAG) {
+    for (int i = first; i < first + n; i++) flag[i] = (tagint) ubuf(buf[m++]).i;
     return;
   }
   double *liq = atom->dvector[liquid_index];
   for (int i = first; i < first + n; i++) {
     liq[i] = buf[m++];
     nbridge[i] = static_cast<int>(buf[m++]);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the message board: messages chained per atom, reset in O(messages)
+------------------------------------------------------------------------- */
+
+void FixCapillaryBridge::board_reset(int nall)
+{
+  for (int a : board_touched)
+    if (a < (int) board_head.size()) board_head[a] = -1;
+  board_touched.clear();
+  if ((int) board_head.size() < nall) board_head.resize(nall, -1);
+  board.clear();
+  board_link.clear();
+}
+
+void FixCapillaryBridge::board_post(int a, int kind, tagint jtag, double v, double s)
+{
+  if (board_head[a] < 0) board_touched.push_back(a);
+  board.push_back({a, kind, jtag, v, s});
+  board_link.push_back(board_head[a]);
+  board_head[a] = (int) board.size() - 1;
+}
+
+/* ----------------------------------------------------------------------
+   variable-size reverse comm of the board: for the n ghosts from first on,
+   the number of ghosts with messages, then for each its offset, its count
+   and its messages (kind, partner, volume, share)
+------------------------------------------------------------------------- */
+
+int FixCapillaryBridge::pack_reverse_comm_size(int n, int first)
+{
+  int size = 1;
+  for (int a : board_touched)
+    if (a >= first && a < first + n) {
+      size += 2;
+      for (int k = board_head[a]; k >= 0; k = board_link[k]) size += 4;
+    }
+  return size;
+}
+
+int FixCapillaryBridge::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 1, natoms = 0;
+  for (int a : board_touched) {
+    if (a < first || a >= first + n) continue;
+    natoms++;
+    buf[m++] = a - first;
+    const int at = m++;
+    int count = 0;
+    for (int k = board_head[a]; k >= 0; k = board_link[k]) {
+      const Message &msg = board[k];
+      buf[m++] = msg.kind;
+      buf[m++] = ubuf(msg.partner).d;
+      buf[m++] = msg.v;
+      buf[m++] = msg.share;
+      count++;
+    }
+    buf[at] = count;
+  }
+  buf[0] = natoms;
+  comm_bytes += (double) m * sizeof(double);
+  return m;
+}
+
+void FixCapillaryBridge::unpack_reverse_comm(int /*n*/, int *list, double *buf)
+{
+  int m = 1;
+  const int natoms = static_cast<int>(buf[0]);
+  for (int k = 0; k < natoms; k++) {
+    const int a = list[static_cast<int>(buf[m++])];
+    const int count = static_cast<int>(buf[m++]);
+    for (int c = 0; c < count; c++, m += 4)
+      board_post(a, static_cast<int>(buf[m]), (tagint) ubuf(buf[m + 1]).i, buf[m + 2], buf[m + 3]);
   }
 }
 

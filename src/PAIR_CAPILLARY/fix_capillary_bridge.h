@@ -22,6 +22,8 @@ FixStyle(CAPILLARY/BRIDGE,FixCapillaryBridge);
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixCapillaryBridge : public Fix {
@@ -77,16 +79,45 @@ class FixCapillaryBridge : public Fix {
   int maxsize_restart() override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm_size(int, int) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
   double compute_vector(int) override;
   double memory_usage() override;
 
-  int comm_selftag;    // 1: forward comm sends selftag instead of liquid and counts
+  // what the forward comm sends: free liquid and bridge count (2 doubles per ghost), the
+  // previous IDs (renumbering) or a per-atom flag (drainage), 1 double each
+  enum { COMM_LIQUID, COMM_SELFTAG, COMM_FLAG };
+  int comm_mode;
+  std::vector<tagint> flag;    // per local and ghost atom, for COMM_FLAG
+
+  // this step's messages to the owners of ghost atoms (bridge ends, candidate bridges),
+  // delivered by a variable-size reverse comm: each message rides from the ghost copy it
+  // was posted on to the owner, through the intermediate ghosts of multi-hop swaps
+  enum { MSG_RUPTURE = 1, MSG_OFFER = 2, MSG_DECLARE = 3 };
+  struct Message {
+    int atom, kind;
+    tagint partner;
+    double v, share;
+  };
+  std::vector<Message> board;
+  void board_reset(int nall);
+  void board_post(int atom, int kind, tagint partner, double v, double share);
+  int board_first(int atom) const { return board_head[atom]; }
+  int board_next_of(int k) const { return board_link[k]; }
+
+  // bytes this rank packed for the liquid model's communication since the run started
+  // (neighbour comms, self copies of periodic images included, and the payloads of its
+  // collectives), and the force calls they cover; global vector elements 12 and 13
+  double comm_bytes;
+  bigint comm_steps;
 
  private:
   double *nbridge_out;    // per-atom output (a double copy of nbridge)
   int *leaving;           // 1 between pack_exchange() and the copy that closes the slot
   int nmax_grown;         // size of the per-atom arrays
   bool outside_box(int i) const;
+  std::vector<int> board_head, board_link, board_touched;
 };
 
 }    // namespace LAMMPS_NS

@@ -257,12 +257,12 @@ class Parallel(ct.DeckTest):
                          extra_files={"in.data": data_file(atoms, L, vel)})
         return parse(out), ct.read_dump(os.path.join(wd, "final.dump"))
 
-    def test_serial_mpi2_mpi4(self):
+    def test_serial_mpi2_mpi4_mpi8(self):
         atoms, vel, wet, L = sheared_bed(rate=RATE)
         s1, (cols, d1) = self.run_np(1, atoms, vel, wet, L)
         self.assertGreater(len(wet), 20)
         self.assertGreater(s1[-1]["lost"], 0, "no bridge lost: test vacuous")
-        for npr in (2, 4):
+        for npr in (2, 4, 8):
             sn, (_, dn) = self.run_np(npr, atoms, vel, wet, L)
             self.assertEqual(len(sn), len(s1))
             for r1, rn in zip(s1, sn):

@@ -147,21 +147,33 @@ run 600
 write_dump all custom final.dump id fx fy fz x y z d_liquid modify sort id format float %.17g
 print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
 """
-        out1, w1 = run_cloud(body=body, nprocs=1)
-        out2, w2 = run_cloud(body=body, nprocs=2)
-        self.assertIn("with 2 MPI tasks", out2)
-        s1, s2 = ct.values(out1, "s")[0], ct.values(out2, "s")[0]
-        self.assertEqual(s1[0], s2[0], "bridge count")
-        self.assertEqual(s1[3], s2[3], "bridges formed")
-        self.assertEqual(s1[4], s2[4], "bridges ruptured")
-        for k in (1, 2, 5):
-            self.assertRel(s1[k], s2[k], 1e-12, "liquid")
-        compare_dumps(self, os.path.join(w1, "final.dump"), os.path.join(w2, "final.dump"), 1e-10)
-        # liquid per atom identical too
-        _, d1 = ct.read_dump(os.path.join(w1, "final.dump"))
-        _, d2 = ct.read_dump(os.path.join(w2, "final.dump"))
-        for i in d1:
-            self.assertAlmostEqual(d1[i][6], d2[i][6], delta=1e-12 * V)
+        formed = {}
+        # ample liquid (4 V each), and short (0.7 V: about one share each), where the
+        # payment rule decides which bridges form
+        for liquid in (4 * V, 0.7 * V):
+            out1, w1 = run_cloud(body=body, nprocs=1, liquid=liquid)
+            s1 = ct.values(out1, "s")[0]
+            formed[liquid] = s1[3]
+            _, d1 = ct.read_dump(os.path.join(w1, "final.dump"))
+            # 2, 4 and 8 ranks (oversubscribed): the events cross 1, 2 and 3 directions of
+            # subdomain boundaries, and 8 ranks give 12-atom subdomains
+            for npr in (2, 4, 8):
+                outn, wn = run_cloud(body=body, nprocs=npr, liquid=liquid)
+                self.assertIn(f"with {npr} MPI tasks", outn)
+                sn = ct.values(outn, "s")[0]
+                msg = f"{npr} ranks, liquid {liquid / V:g} V"
+                self.assertEqual(s1[0], sn[0], "bridge count, " + msg)
+                self.assertEqual(s1[3], sn[3], "bridges formed, " + msg)
+                self.assertEqual(s1[4], sn[4], "bridges ruptured, " + msg)
+                for k in (1, 2, 5):
+                    self.assertRel(s1[k], sn[k], 1e-12, "liquid, " + msg)
+                compare_dumps(self, os.path.join(w1, "final.dump"),
+                              os.path.join(wn, "final.dump"), 1e-10)
+                # liquid per atom identical too
+                _, dn = ct.read_dump(os.path.join(wn, "final.dump"))
+                for i in d1:
+                    self.assertAlmostEqual(d1[i][6], dn[i][6], delta=1e-12 * V)
+        self.assertLess(formed[0.7 * V], formed[4 * V], "short liquid refused no bridge")
 
     def test_newton_off_same_bridges(self):
         # newton off: each owner evaluates its own side of a bridge to a ghost, the lower

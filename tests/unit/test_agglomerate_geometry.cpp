@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <map>
+#include <random>
+#include <tuple>
 
 using namespace Capillary;
 
@@ -33,6 +37,114 @@ TEST(Components, LongChainMergesToOneRoot)
   for (int k = n - 1; k > 0; k--) e.emplace_back(k, k - 1);
   auto l = components(n, e);
   for (int k = 0; k < n; k++) ASSERT_EQ(l[k], 0);
+}
+
+// relax_labels on P simulated ranks: a random forest of nodes 1..n with true lattice
+// positions T (the contiguous cluster), each node owned by a random rank and wrapped into
+// the box, its partners seen as the image nearest to it (a ghost whenever the partner is
+// on another rank or in another image).  Rounds copy owners' labels and shifts to the
+// ghosts until nothing changes.  Labels must be the lowest ID of each tree, shifts the
+// tree's lattice positions relative to its root, which keeps its own image flags.
+TEST(LabelPropagation, MatchesComponentsOnAnyDecomposition)
+{
+  std::mt19937 gen(11);
+  const int n = 400;
+  using V3 = std::array<int, 3>;
+  std::vector<V3> T(n + 1), Z(n + 1);
+  std::uniform_int_distribution<int> img(-3, 3), coin(0, 5);
+  for (int v = 1; v <= n; v++) {
+    T[v] = {img(gen), img(gen), img(gen)};
+    Z[v] = {img(gen), img(gen), img(gen)};
+  }
+  std::vector<std::pair<int, int>> edges;
+  for (int v = 2; v <= n; v++)
+    if (coin(gen)) edges.emplace_back(std::uniform_int_distribution<int>(1, v - 1)(gen), v);
+  std::vector<std::pair<int, int>> e0;
+  for (auto &e : edges) e0.emplace_back(e.first - 1, e.second - 1);
+  const std::vector<int> comp = components(n, e0);
+
+  for (int P : {1, 2, 5}) {
+    std::vector<int> owner(n + 1);
+    for (int v = 1; v <= n; v++) owner[v] = std::uniform_int_distribution<int>(0, P - 1)(gen);
+    // per rank: own nodes first, then ghosts keyed by (node, image k = T_b - T_a)
+    struct Rank {
+      std::vector<int> own;
+      std::map<std::tuple<int, int, int, int>, int> ghost;
+      std::vector<std::tuple<int, V3>> ghost_of;    // node, image
+      std::vector<std::vector<int>> links;
+      std::vector<long> label;
+      std::vector<int> shift;
+    };
+    std::vector<Rank> ranks(P);
+    std::vector<int> local(n + 1);
+    for (int v = 1; v <= n; v++) {
+      local[v] = (int) ranks[owner[v]].own.size();
+      ranks[owner[v]].own.push_back(v);
+    }
+    for (auto &r : ranks) r.links.resize(r.own.size());
+    auto link = [&](int a, int b) {
+      Rank &r = ranks[owner[a]];
+      const V3 k = {T[b][0] - T[a][0], T[b][1] - T[a][1], T[b][2] - T[a][2]};
+      int idx;
+      if (owner[b] == owner[a] && k == V3{0, 0, 0}) {
+        idx = local[b];
+      } else {
+        auto key = std::make_tuple(b, k[0], k[1], k[2]);
+        auto it = r.ghost.find(key);
+        if (it == r.ghost.end()) {
+          idx = (int) (r.own.size() + r.ghost_of.size());
+          r.ghost[key] = idx;
+          r.ghost_of.emplace_back(b, k);
+        } else {
+          idx = it->second;
+        }
+      }
+      r.links[local[a]].push_back(idx);
+    };
+    for (auto &e : edges) {
+      link(e.first, e.second);
+      link(e.second, e.first);
+    }
+    for (auto &r : ranks) {
+      const size_t nall = r.own.size() + r.ghost_of.size();
+      r.label.assign(nall, 0);
+      r.shift.assign(3 * nall, 0);
+      for (size_t i = 0; i < r.own.size(); i++) {
+        r.label[i] = r.own[i];
+        for (int d = 0; d < 3; d++) r.shift[3 * i + d] = Z[r.own[i]][d];
+      }
+    }
+    int rounds = 0;
+    for (int any = 1; any; rounds++) {
+      ASSERT_LT(rounds, 2 * n);
+      for (auto &r : ranks)    // the forward comm: owner's values, less the image
+        for (size_t g = 0; g < r.ghost_of.size(); g++) {
+          const int b = std::get<0>(r.ghost_of[g]);
+          const V3 k = std::get<1>(r.ghost_of[g]);
+          const Rank &o = ranks[owner[b]];
+          const size_t gi = r.own.size() + g;
+          r.label[gi] = o.label[local[b]];
+          for (int d = 0; d < 3; d++) r.shift[3 * gi + d] = o.shift[3 * local[b] + d] - k[d];
+        }
+      any = 0;
+      for (auto &r : ranks) {
+        std::vector<int> first(1, 0), adj;
+        for (auto &l : r.links) {
+          adj.insert(adj.end(), l.begin(), l.end());
+          first.push_back((int) adj.size());
+        }
+        any |= relax_labels((int) r.own.size(), first, adj, r.label, r.shift);
+      }
+    }
+    for (int v = 1; v <= n; v++) {
+      const Rank &r = ranks[owner[v]];
+      const int root = comp[v - 1] + 1;
+      ASSERT_EQ(r.label[local[v]], root) << "P " << P << " node " << v;
+      for (int d = 0; d < 3; d++)
+        ASSERT_EQ(r.shift[3 * local[v] + d], T[v][d] - T[root][d] + Z[root][d])
+            << "P " << P << " node " << v;
+    }
+  }
 }
 
 TEST(Eigen, DiagonalAndDegenerate)

@@ -1,6 +1,6 @@
 // Unit tests of the bridge engine's pure parts: the force kernel against the
-// formulas of capillary_law.h it caches, the ID -> index map, and the event
-// ledger that decides which bridges form.  No LAMMPS.
+// formulas of capillary_law.h it caches, the ID -> index map, and the payment
+// rule that decides which bridges form.  No LAMMPS.
 
 #include "capillary_events.h"
 #include "capillary_kernel.h"
@@ -137,80 +137,135 @@ TEST(TagIndexMap, ManyIdsAndReuse)
   EXPECT_EQ(m.first(50), 49);
 }
 
-// ---------------------------------------------------------------- event ledger
+// ---------------------------------------------------------------- payment rule
 
 namespace {
-using Ev = Event<long>;
-Ev cand(long lo, long hi, double slo, double shi, double llo, double lhi)
+using En = LedgerEntry<long>;
+struct Cand {
+  long a, b;    // a < b
+  double sa, sb;
+};
+using Pairs = std::vector<std::pair<long, long>>;
+
+// the sequential rule: pairs in ID order, each formed while both atoms can pay
+Pairs sequential(std::vector<Cand> c, std::vector<double> liq)
 {
-  return {lo, hi, slo + shi, slo, shi, llo, lhi};
+  std::sort(c.begin(), c.end(), [](const Cand &x, const Cand &y) {
+    return x.a < y.a || (x.a == y.a && x.b < y.b);
+  });
+  Pairs out;
+  for (const Cand &e : c)
+    if (liq[e.a] >= e.sa && liq[e.b] >= e.sb) {
+      liq[e.a] -= e.sa;
+      liq[e.b] -= e.sb;
+      out.emplace_back(e.a, e.b);
+    }
+  return out;
 }
-std::vector<std::pair<long, long>> pairs(const std::vector<Ev> &ev)
+
+// the rounds as the engine runs them: ledgers, declarations, exchange, decisions.
+// Candidates may arrive in any order and twice; liquid after is returned in liq.
+Pairs rounds(const std::vector<Cand> &c, std::vector<double> &liq, int &nrounds)
 {
-  std::vector<std::pair<long, long>> p;
-  for (const Ev &e : ev) p.emplace_back(e.lo, e.hi);
-  return p;
+  std::vector<En> L;
+  for (const Cand &e : c) {
+    L.push_back(ledger_entry<long>((int) e.a, (int) e.b, e.b, e.sa, e.sa + e.sb));
+    L.push_back(ledger_entry<long>((int) e.b, (int) e.a, e.a, e.sb, e.sa + e.sb));
+  }
+  sort_ledgers(L);
+  auto find = [&](int i, long p) {
+    const En key = ledger_entry<long>(i, 0, p, 0.0, 0.0);
+    auto it = std::lower_bound(L.begin(), L.end(), key);
+    return (it != L.end() && it->same(key)) ? &*it : nullptr;
+  };
+  Pairs out;
+  nrounds = 0;
+  for (bool open = !L.empty(); open; nrounds++) {
+    for (size_t k = 0; k < L.size();) {
+      size_t e = k;
+      while (e < L.size() && L[e].i == L[k].i) e++;
+      declare(&L[k], (int) (e - k), liq[L[k].i]);
+      k = e;
+    }
+    for (const En &e : L)
+      if (e.mine) {
+        En *f = find(e.j, e.i);
+        f->theirs = 1;
+        f->theirs_pays = e.mine_pays;
+      }
+    open = false;
+    for (En &e : L) {
+      if (decide(e)) {
+        liq[e.i] -= e.share;
+        if (e.i < e.partner) out.emplace_back(e.i, e.partner);
+      }
+      open |= e.open != 0;
+    }
+    if (nrounds > 1000) break;
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 }    // namespace
 
-TEST(EventLedger, GreedyInIdOrder)
+TEST(PaymentRule, SequentialRuleInIdOrder)
 {
   // atom 1 has liquid for one share only: (1,2) forms, (1,3) does not; (3,4) forms
-  std::vector<Ev> rupt, c = {cand(1, 3, 1.0, 1.0, 1.5, 5.0), cand(3, 4, 1.0, 1.0, 5.0, 1.0),
-                             cand(1, 2, 1.0, 1.0, 1.5, 1.0)};
-  const auto formed = resolve_formation(rupt, c);
-  EXPECT_EQ(pairs(formed), (std::vector<std::pair<long, long>>{{1, 2}, {3, 4}}));
+  const std::vector<Cand> c = {{1, 3, 1.0, 1.0}, {3, 4, 1.0, 1.0}, {1, 2, 1.0, 1.0}};
+  std::vector<double> liq = {0.0, 1.5, 1.0, 5.0, 1.0};
+  int n = 0;
+  const Pairs want = {{1, 2}, {3, 4}};
+  EXPECT_EQ(sequential(c, liq), want);
+  EXPECT_EQ(rounds(c, liq, n), want);
+  EXPECT_DOUBLE_EQ(liq[1], 0.5);
+  EXPECT_DOUBLE_EQ(liq[3], 4.0);    // 3 paid for (3,4) only
 }
 
-TEST(EventLedger, RupturesPayFirstAndDuplicatesCountOnce)
+TEST(PaymentRule, RepeatedCandidatesCountOnce)
 {
-  // atom 1 cannot pay (0.5 < 1) until its rupture of (1,9) returns 0.6; (1,2) proposed twice
-  std::vector<Ev> rupt = {{1, 9, 1.2, 0.6, 0.6, 0.0, 0.0}};
-  std::vector<Ev> c = {cand(1, 2, 1.0, 1.0, 0.5, 3.0), cand(1, 2, 1.0, 1.0, 0.5, 3.0),
-                       cand(2, 5, 1.0, 1.0, 3.0, 1.0), cand(2, 6, 1.0, 1.0, 3.0, 1.0),
-                       cand(2, 7, 1.0, 1.0, 3.0, 1.0)};
-  const auto formed = resolve_formation(rupt, c);
-  // atom 2 (liquid 3) pays (1,2), (2,5), (2,6); not (2,7)
-  EXPECT_EQ(pairs(formed), (std::vector<std::pair<long, long>>{{1, 2}, {2, 5}, {2, 6}}));
+  // (1,2) proposed from both of its ranks: one bridge, paid once
+  const std::vector<Cand> c = {{1, 2, 1.0, 1.0}, {1, 2, 1.0, 1.0}};
+  std::vector<double> liq = {0.0, 1.0, 1.0};
+  int n = 0;
+  EXPECT_EQ(rounds(c, liq, n), (Pairs{{1, 2}}));
+  EXPECT_DOUBLE_EQ(liq[1], 0.0);
+  EXPECT_DOUBLE_EQ(liq[2], 0.0);
 }
 
-TEST(EventLedger, DecisionDoesNotDependOnTheOrderOfArrival)
+TEST(PaymentRule, AtomsThatCanPayAllDecideInOneRound)
 {
-  // the same events in any order (as ranks deliver them): the same bridges form
+  // a star around atom 1 with liquid for every share: one round
+  std::vector<Cand> c;
+  for (long b = 2; b <= 20; b++) c.push_back({1, b, 0.1, 0.1});
+  std::vector<double> liq(21, 1.0);
+  liq[1] = 2.0;
+  int n = 0;
+  EXPECT_EQ(rounds(c, liq, n).size(), 19u);
+  EXPECT_EQ(n, 1);
+}
+
+TEST(PaymentRule, RoundsGiveTheSequentialOutcomeWhateverTheOrder)
+{
+  // dense random candidate graphs with liquid short: the rounds form exactly the
+  // sequential rule's bridges, no atom pays more than it has, for any order of arrival
   std::mt19937 gen(7);
-  std::uniform_real_distribution<double> u(0.0, 3.0);
-  std::vector<Ev> c, r;
-  for (long a = 1; a <= 40; a++)
-    for (long b = a + 1; b <= 40; b += 3) c.push_back(cand(a, b, 1.0, 1.0, u(gen), u(gen)));
-  // one liquid value per atom (what every rank sees for it)
-  std::vector<double> liq(41);
-  for (auto &x : liq) x = u(gen);
-  for (auto &e : c) {
-    e.liq_lo = liq[e.lo];
-    e.liq_hi = liq[e.hi];
+  for (int trial = 0; trial < 20; trial++) {
+    std::uniform_real_distribution<double> u(0.0, 3.0), s(0.2, 1.2);
+    const long n = 80;
+    std::vector<Cand> c;
+    for (long a = 1; a <= n; a++)
+      for (long b = a + 1; b <= n; b += 1 + (a * b + trial) % 9) c.push_back({a, b, s(gen), s(gen)});
+    std::vector<double> liq(n + 1, 0.0);
+    for (long a = 1; a <= n; a++) liq[a] = u(gen);
+    const Pairs want = sequential(c, liq);
+    std::shuffle(c.begin(), c.end(), gen);
+    std::vector<double> after = liq;
+    int nr = 0;
+    const Pairs got = rounds(c, after, nr);
+    ASSERT_EQ(got, want) << "trial " << trial;
+    ASSERT_GT(want.size(), 20u);
+    ASSERT_LT(want.size(), c.size());
+    ASSERT_LE(nr, 1000);
+    for (long a = 1; a <= n; a++) ASSERT_GE(after[a], 0.0);
   }
-  for (long a = 1; a <= 40; a += 4) r.push_back({a, a + 50, 1.0, 0.5, 0.5, 0.0, 0.0});
-  auto c1 = c, r1 = r;
-  const auto ref = pairs(resolve_formation(r1, c1));
-  EXPECT_GT(ref.size(), 10u);
-  EXPECT_LT(ref.size(), c.size());
-  for (int trial = 0; trial < 5; trial++) {
-    auto c2 = c, r2 = r;
-    std::shuffle(c2.begin(), c2.end(), gen);
-    std::shuffle(r2.begin(), r2.end(), gen);
-    EXPECT_EQ(pairs(resolve_formation(r2, c2)), ref);
-  }
-}
-
-TEST(EventLedger, PackedEventsRoundTrip)
-{
-  std::vector<double> buf;
-  const Ev e = {123456789012L, 123456789013L, 2e-11, 1e-11, 1e-11, 3e-10, 4e-10};
-  pack_event(buf, e);
-  pack_event(buf, e);
-  const auto back = unpack_events<long>(buf);
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[1].lo, e.lo);
-  EXPECT_EQ(back[1].hi, e.hi);
-  EXPECT_EQ(back[1].liq_hi, e.liq_hi);
 }
