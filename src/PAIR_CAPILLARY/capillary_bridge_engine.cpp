@@ -1154,7 +1154,8 @@ void BridgeEngine::find_candidates(NeighList *list, int **touch)
         both atoms declared is decided on both sides alike, records and
         links made by each owner for its own atom; the outcome is the
         sequential rule's (pairs in ID order, formed while both can pay);
-     6. the ghosts get the new liquid and counts (forward comm, 2 doubles).
+     6. the ghosts get the new liquid and counts (forward comm of the atoms
+        that changed: 3 doubles each, and 1 per swap).
    Collectives: one reduction of 4 counters every step; on steps with
    events (anywhere) one of 1 int per round and one of 4 counters.
    Nothing depends on the number of ranks.
@@ -1186,11 +1187,13 @@ void BridgeEngine::resolve_events()
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   fixb->board_reset(nall);
+  fixb->clear_changed();
 
   // an owned atom's record of the bridge to jtag ends: its share becomes free liquid
   auto end_record = [&](int a, tagint jtag) {
     const int m = fixb->find_bridge(a, jtag);
     if (m < 0) return 0;
+    fixb->mark_changed(a);
     liq[a] += fixb->share[a][m];
     double v;
     fixb->remove_bridge(a, jtag, v);
@@ -1280,6 +1283,7 @@ void BridgeEngine::resolve_events()
           full_tag = MAX(full_tag, tag[a]);
         } else {
           liq[a] -= e.share;
+          fixb->mark_changed(a);
           if (tag[a] < e.partner) counts[1]++;
           const int j = closest_partner(a, e.partner);
           if (j < 0) counts[3]++;
@@ -1318,8 +1322,11 @@ void BridgeEngine::resolve_events()
   fixb->nruptured += counts[0];
   fixb->nformed += counts[1];
 
-  // 6. the ghosts see this step's liquid and counts
+  // 6. the ghosts see this step's liquid and counts (only the atoms that changed travel)
+  fixb->comm_mode = FixCapillaryBridge::COMM_CHANGED;
   CapillaryCompat::forward_comm(comm, fixb);
+  fixb->comm_mode = FixCapillaryBridge::COMM_LIQUID;
+  fixb->clear_changed();
 }
 
 /* ----------------------------------------------------------------------

@@ -37,7 +37,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   // atoms created during the simulation (create_atoms, fix pour, fix deposit,
   // read_data add) start without bridges: set_arrays() clears their slot
   create_attribute = 1;
-  comm_forward = 2;
+  comm_forward = 3;    // 2 per ghost; the sparse form after events needs a header
   maxexchange = 3 + 3 * maxbridge;
 
   // global vector: see compute_vector()
@@ -404,6 +404,29 @@ int FixCapillaryBridge::pack_forward_comm(int n, int *list, double *buf, int /*p
     for (int k = 0; k < n; k++) buf[m++] = ubuf(selftag[list[k]]).d;
   } else if (comm_mode == COMM_FLAG) {
     for (int k = 0; k < n; k++) buf[m++] = ubuf(flag[list[k]]).d;
+  } else if (comm_mode == COMM_CHANGED) {
+    // the receiver's buffer holds comm_forward (3) doubles per atom: the sparse form
+    // (count, then offset, liquid, count per changed atom) when it is shorter than the
+    // dense one (-1, then liquid and count of every atom)
+    const double *liq = atom->dvector[liquid_index];
+    int nchanged = 0;
+    for (int k = 0; k < n; k++) nchanged += changed[list[k]];
+    if (3 * nchanged < 2 * n) {
+      buf[m++] = nchanged;
+      for (int k = 0; k < n; k++) {
+        const int j = list[k];
+        if (!changed[j]) continue;
+        buf[m++] = k;
+        buf[m++] = liq[j];
+        buf[m++] = nbridge[j];
+      }
+    } else {
+      buf[m++] = -1.0;
+      for (int k = 0; k < n; k++) {
+        buf[m++] = liq[list[k]];
+        buf[m++] = nbridge[list[k]];
+      }
+    }
   } else {
     const double *liq = atom->dvector[liquid_index];
     for (int k = 0; k < n; k++) {
@@ -427,11 +450,52 @@ void FixCapillaryBridge::unpack_forward_comm(int n, int first, double *buf)
     for (int i = first; i < first + n; i++) flag[i] = (tagint) ubuf(buf[m++]).i;
     return;
   }
+  if (comm_mode == COMM_CHANGED) {
+    // received ghosts are marked too: a later swap may pass them on
+    double *liq = atom->dvector[liquid_index];
+    const int count = static_cast<int>(buf[m++]);
+    if (count < 0) {
+      for (int i = first; i < first + n; i++) {
+        liq[i] = buf[m++];
+        nbridge[i] = static_cast<int>(buf[m++]);
+        mark_changed(i);
+      }
+    } else {
+      for (int c = 0; c < count; c++) {
+        const int i = first + static_cast<int>(buf[m++]);
+        liq[i] = buf[m++];
+        nbridge[i] = static_cast<int>(buf[m++]);
+        mark_changed(i);
+      }
+    }
+    return;
+  }
   double *liq = atom->dvector[liquid_index];
   for (int i = first; i < first + n; i++) {
     liq[i] = buf[m++];
     nbridge[i] = static_cast<int>(buf[m++]);
   }
+}
+
+/* ----------------------------------------------------------------------
+   atoms whose liquid or count changed in this step's events (local and
+   ghost indices), cleared in O(changed)
+------------------------------------------------------------------------- */
+
+void FixCapillaryBridge::mark_changed(int i)
+{
+  if ((int) changed.size() <= i) changed.resize(atom->nmax > i ? atom->nmax : i + 1, 0);
+  if (!changed[i]) {
+    changed[i] = 1;
+    changed_list.push_back(i);
+  }
+}
+
+void FixCapillaryBridge::clear_changed()
+{
+  for (int i : changed_list) changed[i] = 0;
+  changed_list.clear();
+  if ((int) changed.size() < atom->nmax) changed.resize(atom->nmax, 0);
 }
 
 /* ----------------------------------------------------------------------

@@ -86,8 +86,12 @@ class FixCapillaryBridge : public Fix {
   double memory_usage() override;
 
   // what the forward comm sends: free liquid and bridge count (2 doubles per ghost), the
-  // previous IDs (renumbering) or a per-atom flag (drainage), 1 double each
-  enum { COMM_LIQUID, COMM_SELFTAG, COMM_FLAG };
+  // previous IDs (renumbering) or a per-atom flag (drainage), 1 double each; or, after
+  // events, liquid and count of the atoms marked changed only (3 doubles each: offset,
+  // liquid, count; the dense form when that is no shorter)
+  void mark_changed(int i);
+  void clear_changed();
+  enum { COMM_LIQUID, COMM_SELFTAG, COMM_FLAG, COMM_CHANGED };
   int comm_mode;
   std::vector<tagint> flag;    // per local and ghost atom, for COMM_FLAG
 
@@ -118,6 +122,8 @@ class FixCapillaryBridge : public Fix {
   int nmax_grown;         // size of the per-atom arrays
   bool outside_box(int i) const;
   std::vector<int> board_head, board_link, board_touched;
+  std::vector<char> changed;
+  std::vector<int> changed_list;
 };
 
 }    // namespace LAMMPS_NS
