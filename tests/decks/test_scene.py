@@ -169,6 +169,44 @@ class Scene(ct.DeckTest):
         self.assertTrue(np.allclose(s["Me"], Plost / Nwet0[0], rtol=1e-5, atol=1e-6))
         self.assertTrue(np.all(s["Nin"] <= NAGG))
 
+    def test_same_on_1_2_4_8_ranks(self):
+        # a short shear from the same wet bed on 1, 2, 4 and 8 ranks (oversubscribed):
+        # the bridge and agglomerate counters at every output are the same, and the
+        # liquid to the 6 digits series.dat holds.  The dense flow itself (LAMMPS's
+        # contacts and the pressure-controlled wall, summed in another order on another
+        # decomposition) separates the trajectories from round-off: M_g differs by 1e-4
+        # after 1000 steps, and after about 3000 steps event times differ by a step, with
+        # any engine; so the run is short (about 2500 steps), its bridges weak (surface
+        # tension 0.002 N/m) so that they break within it, and M_g is compared to 5e-3
+        # (the engine before issue 13, 1 rank against 2: up to 4e-4 on this run)
+        if not HAVE_AGG:
+            self.skipTest("fix agglomerate not in this tree")
+        extra = ["-var", "strain", "0.04", "-var", "gamma_s", "0.002", "-var", "Mevery", "100",
+                 "-var", "ndump", "1", "-var", "track", "1"]
+        series = {}
+        for npr in (1, 2, 4, 8):
+            wd = tempfile.mkdtemp(prefix=f"captest-scene-np{npr}-")
+            for f in os.listdir(self.wd):
+                if f.startswith("in.") or f.endswith((".in", ".restart", ".data")):
+                    shutil.copy(os.path.join(self.wd, f), wd)
+            out = lmp("in.shear", wd, nprocs=npr, extra=extra)
+            if npr > 1:
+                self.assertIn(f"with {npr} MPI tasks", out)
+            series[npr] = aa.read_series(os.path.join(wd, "series.dat"))
+            shutil.rmtree(wd, ignore_errors=True)
+        s1 = series[1]
+        self.assertGreater(s1["nrupt"][-1], 0, "no bridge broke: the comparison is vacuous")
+        exact = [k for k in ("nbr", "nform", "nrupt", "ndrain", "B0", "Bnow", "Blost", "Bform",
+                             "Plost", "Nwet0", "Nin") if k in s1]
+        for npr in (2, 4, 8):
+            sn = series[npr]
+            self.assertEqual(len(sn["nbr"]), len(s1["nbr"]))
+            for k in exact:
+                self.assertTrue(np.array_equal(s1[k], sn[k]), f"{k} on {npr} ranks")
+            for k, tol in (("Mb", 2e-6), ("Me", 2e-6), ("liq", 2e-6), ("Mg", 5e-3)):
+                self.assertTrue(np.allclose(s1[k], sn[k], rtol=tol, atol=0.0),
+                                f"{k} on {npr} ranks")
+
 
 if __name__ == "__main__":
     unittest.main()
