@@ -174,14 +174,16 @@ class Scene(ct.DeckTest):
         # the bridge and agglomerate counters at every output are the same, and the
         # liquid to the 6 digits series.dat holds.  The dense flow itself (LAMMPS's
         # contacts and the pressure-controlled wall, summed in another order on another
-        # decomposition) separates the trajectories from round-off: M_g differs by 1e-4
-        # after 1000 steps, and after about 3000 steps event times differ by a step, with
-        # any engine; so the run is short (about 2500 steps), its bridges weak (surface
-        # tension 0.002 N/m) so that they break within it, and M_g is compared to 5e-3
-        # (the engine before issue 13, 1 rank against 2: up to 4e-4 on this run)
+        # decomposition) separates the trajectories from round-off: M_g differs by 1e-6
+        # after a few hundred steps, and later event times differ by an output, with any
+        # engine (measured on 2021, 2025 and 2026, and with the engine before issue 13).
+        # So the run is short and fast (I = 1, strain 0.08: about 600 steps), with weak
+        # bridges (surface tension 0.002 N/m) that break early, and the counters are
+        # compared while the flows are still the same (M_g within 1e-5 of the 1-rank run)
         if not HAVE_AGG:
             self.skipTest("fix agglomerate not in this tree")
-        extra = ["-var", "strain", "0.04", "-var", "gamma_s", "0.002", "-var", "Mevery", "100",
+        extra = ["-var", "I_target", "1.0", "-var", "strain", "0.08", "-var", "gamma_s", "0.002",
+                 "-var", "Mevery", "50",
                  "-var", "ndump", "1", "-var", "track", "1"]
         series = {}
         for npr in (1, 2, 4, 8):
@@ -195,18 +197,26 @@ class Scene(ct.DeckTest):
             series[npr] = aa.read_series(os.path.join(wd, "series.dat"))
             shutil.rmtree(wd, ignore_errors=True)
         s1 = series[1]
-        self.assertGreater(s1["nrupt"][-1], 0, "no bridge broke: the comparison is vacuous")
+        # the outputs while every run's flow is still the 1-rank one (M_g within 1e-5):
+        # there the counters must be the same, and some bridges must have broken
+        same = np.ones(len(s1["Mg"]), dtype=bool)
+        for npr in (2, 4, 8):
+            self.assertEqual(len(series[npr]["nbr"]), len(s1["nbr"]))
+            same &= np.abs(series[npr]["Mg"] - s1["Mg"]) <= 1e-5 * np.abs(s1["Mg"])
+        K = len(same) if same.all() else int(np.argmin(same))
+        self.assertGreater(s1["nrupt"][K - 1], 0,
+                           f"no bridge broke in the first {K} outputs: the comparison is vacuous")
         exact = [k for k in ("nbr", "nform", "nrupt", "ndrain", "B0", "Bnow", "Blost", "Bform",
                              "Plost", "Nwet0", "Nin") if k in s1]
         for npr in (2, 4, 8):
             sn = series[npr]
-            self.assertEqual(len(sn["nbr"]), len(s1["nbr"]))
             for k in exact:
-                self.assertTrue(np.array_equal(s1[k], sn[k]), f"{k} on {npr} ranks")
-            for k, tol in (("Mb", 2e-6), ("Me", 2e-6), ("liq", 2e-6), ("Mg", 5e-3)):
-                self.assertTrue(np.allclose(s1[k], sn[k], rtol=tol, atol=0.0),
+                self.assertTrue(np.array_equal(s1[k][:K], sn[k][:K]), f"{k} on {npr} ranks")
+            for k in ("Mb", "Me", "liq"):
+                self.assertTrue(np.allclose(s1[k][:K], sn[k][:K], rtol=2e-6, atol=0.0),
                                 f"{k} on {npr} ranks")
-
+            # the liquid is conserved to round-off on every run, to the end
+            self.assertLess(np.ptp(sn["liq"]), 1e-12 * sn["liq"][0])
 
 if __name__ == "__main__":
     unittest.main()
