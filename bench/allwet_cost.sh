@@ -74,7 +74,7 @@ for e in $setup_edges; do
   (cd "$tmp" && "$LMP" -in "$deck" -var style capillary -var wet 1 -var plugin "$plugin" \
      -var edge "$e" -var steps 0 -log none -screen "$out" > /dev/null)
   line=$(grep "initial bridges between wet atoms" "$out")
-  nbr=$(echo "$line" | awk '{print $3}'); ts=$(echo "$line" | awk '{print $(NF-1)}')
+  nbr=$(echo "$line" | awk '{print $3}'); ts=$(echo "$line" | sed -E 's/.*found in ([0-9.eE+-]+) s.*/\1/')
   printf "  %10d %12d %12s\n" "$((e*e*e))" "$nbr" "$ts"
   fit="$fit $((e*e*e)):$ts"
   if [ -n "$old" ] && [ "$e" -le 47 ]; then

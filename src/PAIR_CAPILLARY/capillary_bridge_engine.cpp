@@ -714,8 +714,9 @@ void BridgeEngine::setup_liquid()
     initial_bridges();
     fixb->initialised = 1;
     if (comm->me == 0)
-      utils::logmesg(lmp, "pair {}: {} initial bridges between wet atoms, found in {:.3g} s\n",
-                     style_name, fixb->nformed - before, MPI_Wtime() - t0);
+      utils::logmesg(lmp, "pair {}: {} initial bridges between wet atoms, found in {:.3g} s "
+                     "({} rounds of the payment rule)\n",
+                     style_name, fixb->nformed - before, MPI_Wtime() - t0, max_rounds);
   }
   fixb->sync_carried();
 }
@@ -987,6 +988,7 @@ void BridgeEngine::initial_bridges()
   ruptured.clear();
   nonfinite = {0, 0};
   initial_pass = 1;
+  max_rounds = 0;
   resolve_events();
   initial_pass = 0;
 }
