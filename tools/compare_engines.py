@@ -39,6 +39,9 @@ def decks(steps):
     out = []
     out.append(("cloud, 1 rank", 1, tcl.cloud(body=body)))
     out.append(("cloud, 2 ranks", 2, tcl.cloud(body=body)))
+    # liquid short (0.7 V per atom, about one share): the payment rule decides
+    out.append(("cloud, liquid short, 1 rank", 1, tcl.cloud(body=body, liquid=0.7 * tcl.V)))
+    out.append(("cloud, liquid short, 4 ranks", 4, tcl.cloud(body=body, liquid=0.7 * tcl.V)))
     out.append(("cloud, newton off", 1, tcl.cloud(body="newton off\n" + body).replace(
         "atom_style sphere", "newton off\natom_style sphere")))
     for model in ("willett", "rabinovich"):
