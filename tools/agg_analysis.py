@@ -81,8 +81,11 @@ def linfit(x, y):
     return Fit(b, a, math.sqrt(s2 / sxx), math.sqrt(s2 * (1 / n + xm ** 2 / sxx)), r2, n)
 
 
-def steady(series, start=1.0):
-    return series["strain_now"] >= start
+def steady(series, start=1.0, end=None):
+    m = series["strain_now"] >= start
+    if end is not None:
+        m &= series["strain_now"] <= end
+    return m
 
 
 def time_of(series, dt=None):
@@ -93,8 +96,8 @@ def time_of(series, dt=None):
     return series["strain_now"] * series["h"] / np.where(v != 0, v, np.nan)
 
 
-def rates(series, start=1.0, dt=None):
-    m = steady(series, start)
+def rates(series, start=1.0, dt=None, end=None):
+    m = steady(series, start, end)
     t = time_of(series, dt)[m]
     gdot = float(np.mean(series["gdot"][m]))
     out = {"gdot": gdot}
@@ -137,9 +140,10 @@ def mean_profile(profiles, series, start=1.0, margin=1.0):
             "gdot_profile": fit.slope * v / h, "h": h, "v": v, "nprofiles": len(sel)}
 
 
-def analyse(outdir, start=1.0, dt=None):
+def analyse(outdir, start=1.0, dt=None, end=None):
+    """The run in outdir, its means and rates over strain [start, end] (end: the run's)."""
     s = read_series(os.path.join(outdir, "series.dat"))
-    m = steady(s, start)
+    m = steady(s, start, end)
     res = {"series": s, "start": start, "steady_rows": int(m.sum()),
            "strain_end": float(s["strain_now"][-1])}
     if m.sum() < 3:
@@ -150,7 +154,8 @@ def analyse(outdir, start=1.0, dt=None):
         res[k] = float(np.mean(s[k][m]))
         res[k + "_sd"] = float(np.std(s[k][m]))
     res["mu_eff"] = res["tauavg"] / res["Pavg"]
-    res.update(rates(s, res["start"], dt))
+    res["end"] = end
+    res.update(rates(s, res["start"], dt, end if m.sum() >= 3 and end is not None else None))
     res["wet0"] = float(s["Nwet0"][m][0]) if "Nwet0" in s else float("nan")
     res["bonds0"] = float(s["B0"][m][0]) if "B0" in s else float("nan")
     prof = os.path.join(outdir, "profile.dat")

@@ -4,9 +4,12 @@
 
 DIR is a sweep written by `sweep.py points ... --time T` (points.txt, pNN/series.dat.gz of
 the finished points, those with pNN/done).  For every finished run the rates are fitted
-twice:
+three times:
   "whole": over the whole run, as the study does (its runs last the same time);
-  "from 0.5": from strain 0.5 on, as the fixed-strain sweep of results/ does.
+  "from 0.5": from strain 0.5 on, as the fixed-strain sweep of results/ does;
+  "before half eroded": from the start to the first sample where M_e exceeds 0.5 (the
+  whole run if it never does): a run whose agglomerate is eroded away within T has
+  curves that saturate, and a slope over the whole run then measures T, not the rate.
 Runs that dispersed at once (more than half of the members lost before strain 1) are
 marked, kept out of the fits and shown in the phase diagram.  Realisations of one point
 (-var perturb k) give the scatter of a single run's rate: its pooled relative standard
@@ -35,7 +38,19 @@ import agg_analysis  # noqa: E402
 import scaling  # noqa: E402
 import sweep  # noqa: E402
 
-PROTOCOLS = (("whole", 0.0), ("from 0.5", 0.5))
+# name, start strain, end: None (the run's) or "half eroded"
+PROTOCOLS = (("whole", 0.0, None), ("from 0.5", 0.5, None), ("before half eroded", 0.0, "half"))
+MIN_SAMPLES = 10    # a window shorter than this falls back to the whole run
+
+
+def half_eroded(series, start=0.0):
+    """Strain of the last sample before M_e first exceeds 0.5, None if it never does (or
+    if that leaves fewer than MIN_SAMPLES samples)."""
+    s, me = series["strain_now"], series["Me"]
+    over = np.nonzero((me > 0.5) & (s >= start))[0]
+    if len(over) == 0 or over[0] < MIN_SAMPLES:
+        return None
+    return float(s[over[0] - 1])
 MODES = ("g", "b", "e")
 
 
@@ -55,10 +70,16 @@ def runs(d):
         base = {"name": name, "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
                 "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0")),
                 "duration": float(v.get("duration", "0"))}
-        for proto, start in PROTOCOLS:
-            r = agg_analysis.analyse(pdir, start=start)
+        series = None
+        for proto, start, end in PROTOCOLS:
+            if end == "half":
+                if series is None:
+                    series = agg_analysis.read_series(os.path.join(pdir, "series.dat"))
+                end = half_eroded(series, start)
+            r = agg_analysis.analyse(pdir, start=start, end=end)
             s = r["series"]
             row = dict(base, protocol=proto, I=r["I"], xi=r["xi"], strain=r["strain_end"],
+                       fit_end=end if end is not None else r["strain_end"],
                        steady_from=r["start"], dispersed=sweep.dispersed(s), Fn=r["Fn"],
                        Ft=r["Ft"], gdot=r["gdot"])
             for m in MODES:
@@ -217,9 +238,11 @@ def main(argv=None):
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()
         w.writerows(rows)
-    out, lines = {}, ["| quantity | whole run | from strain 0.5 |", "|---|---|---|"]
+    names = [p[0] for p in PROTOCOLS]
+    out, lines = {}, ["| quantity | " + " | ".join(names) + " |",
+                      "|---|" + "---|" * len(names)]
     per = {}
-    for proto, _ in PROTOCOLS:
+    for proto, _, _ in PROTOCOLS:
         scatter, ngroups = realisation_scatter(rows, proto)
         pts = point_rows(rows, proto, soft, scatter)
         per[proto] = (pts, scatter, ngroups)
@@ -247,11 +270,9 @@ def main(argv=None):
         return e.get(k, "–") if not isinstance(e.get(k), float) else f"{e[k]:.3g}"
     for k in ("points", "dispersed", "realisation_groups", "alpha_g", "n_g", "A_g", "alpha_b",
               "n_b", "A_b", "alpha_e", "n_e", "A_e", "I0"):
-        lines.append(f"| {k} | {cell('whole', k)} | {cell('from 0.5', k)} |")
-    for proto in ("whole", "from 0.5"):
-        sc = out[proto]["scatter_rel"]
-        lines.append(f"| realisation scatter of one run ({proto}) | " +
-                     ", ".join(f"{m}: {sc[m]:.2g}" for m in MODES) + " | |")
+        lines.append(f"| {k} | " + " | ".join(str(cell(p, k)) for p in names) + " |")
+    lines.append("| realisation scatter of one run | " + " | ".join(
+        ", ".join(f"{m}: {out[p]['scatter_rel'][m]:.2g}" for m in MODES) for p in names) + " |")
     with open(os.path.join(res, "fits.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     # stiffness checks: runs at another k_n against the soft run of the same point
@@ -268,7 +289,7 @@ def main(argv=None):
     with open(os.path.join(res, "checks.md"), "w") as f:
         f.write("\n".join(chk) + "\n")
     plot_M_and_forces(a.dir, rows, per["whole"][0], res)
-    print(f"{len(rows) // 2} runs ({len(per['whole'][0])} points at k_n = {soft:g}); "
+    print(f"{len(rows) // len(PROTOCOLS)} runs ({len(per['whole'][0])} points at k_n = {soft:g}); "
           f"results in {res}")
     print("\n".join(lines))
 

@@ -101,5 +101,31 @@ class Sweep(unittest.TestCase):
         self.analyse(d, 1)
 
 
+class FitWindow(unittest.TestCase):
+    """fixed_time.py's window "before half eroded" on a synthetic run whose erosion grows
+    linearly with strain, then saturates at 1 (eroded away within the run)."""
+
+    def test_rate_before_saturation(self):
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import numpy as np
+        import fixed_time
+        strain = np.linspace(0.0, 40.0, 401)
+        k = 0.05                                     # M_e per unit strain until M_e = 1
+        me = np.minimum(1.0, k * strain)
+        series = {"strain_now": strain, "Me": me}
+        end = fixed_time.half_eroded(series)
+        self.assertIsNotNone(end)
+        self.assertLessEqual(k * end, 0.5)
+        self.assertGreater(k * end, 0.5 - k * 0.1 - 1e-12)
+        w = strain <= end
+        slope_window = np.polyfit(strain[w], me[w], 1)[0]
+        slope_whole = np.polyfit(strain, me, 1)[0]
+        self.assertAlmostEqual(slope_window, k, delta=1e-9)
+        self.assertLess(slope_whole, 0.6 * k)        # the whole-run slope measures T
+        # never half eroded, or too early to fit: no window (the whole run)
+        self.assertIsNone(fixed_time.half_eroded({"strain_now": strain, "Me": 0.4 * me}))
+        self.assertIsNone(fixed_time.half_eroded({"strain_now": strain, "Me": np.ones(401)}))
+
+
 if __name__ == "__main__":
     unittest.main()
