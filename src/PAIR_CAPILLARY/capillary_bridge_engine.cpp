@@ -1287,9 +1287,9 @@ void BridgeEngine::resolve_events()
           liq[a] -= e.share;
           fixb->mark_changed(a);
           if (tag[a] < e.partner) counts[1]++;
-          const int j = closest_partner(a, e.partner);
-          if (j < 0) counts[3]++;
-          else if (keep_link(a, j)) links.push_back(make_link(a, j, e.v));
+          // e.j: the partner's image the pair was found with (received offers: the
+          // closest, looked up on arrival)
+          if (keep_link(a, e.j)) links.push_back(make_link(a, e.j, e.v));
         }
       }
       open += e.open;
