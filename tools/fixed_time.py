@@ -35,6 +35,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import agg_analysis  # noqa: E402
+import observations  # noqa: E402
 import scaling  # noqa: E402
 import sweep  # noqa: E402
 
@@ -78,10 +79,13 @@ def runs(d):
                 end = half_eroded(series, start)
             r = agg_analysis.analyse(pdir, start=start, end=end)
             s = r["series"]
+            # the largest rise of M_e between two analyses: a lump leaving at once
+            dme = float(np.max(np.diff(s["Me"]))) if len(s["Me"]) > 1 else 0.0
             row = dict(base, protocol=proto, I=r["I"], xi=r["xi"], strain=r["strain_end"],
                        fit_end=end if end is not None else r["strain_end"],
                        steady_from=r["start"], dispersed=sweep.dispersed(s), Fn=r["Fn"],
-                       Ft=r["Ft"], gdot=r["gdot"])
+                       Ft=r["Ft"], gdot=r["gdot"], dMe_max=dme,
+                       r2_g=float(r["K_g"].r2), r2_b=float(r["K_b"].r2))
             for m in MODES:
                 f, fr = r[f"K_{m}_ti"], r[f"K_{m}"]
                 row[f"K{m}_ti"], row[f"K{m}_ti_serr"] = float(f.slope), float(f.slope_err)
@@ -126,7 +130,7 @@ def point_rows(rows, proto, soft_kn, scatter):
     for g in groups.values():
         p = {"name": "+".join(r["name"] for r in g), "n": len(g),
              "dispersed": any(r["dispersed"] for r in g)}
-        for k in ("I", "xi", "strain", "Fn", "Ft", "I_target", "gamma_s", "gdot"):
+        for k in ("I", "xi", "strain", "Fn", "Ft", "I_target", "gamma_s", "gdot", "r2_g", "r2_b"):
             p[k] = float(np.mean([r[k] for r in g]))
         for m in MODES:
             y = np.array([r[f"K{m}_ti"] for r in g])
@@ -137,6 +141,7 @@ def point_rows(rows, proto, soft_kn, scatter):
                                       / math.sqrt(len(g)))
             p[f"K{m}"] = float(np.mean([r[f"K{m}"] for r in g]))
             p[f"M{m}_end"] = float(np.mean([r[f"M{m}_end"] for r in g]))
+        p["dMe_max"] = float(max(r["dMe_max"] for r in g))
         out.append(p)
     return sorted(out, key=lambda p: (p["gamma_s"], p["I_target"]))
 
@@ -241,7 +246,7 @@ def main(argv=None):
     names = [p[0] for p in PROTOCOLS]
     out, lines = {}, ["| quantity | " + " | ".join(names) + " |",
                       "|---|" + "---|" * len(names)]
-    per = {}
+    per, obs = {}, {}
     for proto, _, _ in PROTOCOLS:
         scatter, ngroups = realisation_scatter(rows, proto)
         pts = point_rows(rows, proto, soft, scatter)
@@ -258,6 +263,7 @@ def main(argv=None):
         except (ValueError, np.linalg.LinAlgError) as e:
             entry["no_fit"] = str(e)
         out[proto] = entry
+        obs[proto] = observations.observations(pts, entry)
         if proto == "whole":
             plot_raw(pts, res, proto)
     with open(os.path.join(res, "fits.json"), "w") as f:
@@ -275,6 +281,8 @@ def main(argv=None):
         ", ".join(f"{m}: {out[p]['scatter_rel'][m]:.2g}" for m in MODES) for p in names) + " |")
     with open(os.path.join(res, "fits.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+    with open(os.path.join(res, "observations.md"), "w") as f:
+        f.write(observations.table(obs))
     # stiffness checks: runs at another k_n against the soft run of the same point
     chk = ["| point | k_n | protocol | K_g t_i | K_b t_i | K_e t_i | soft run (k_n = %g) |" % soft,
            "|---|---|---|---|---|---|---|"]
