@@ -95,6 +95,58 @@ def runs(d):
     return rows
 
 
+def cost(d):
+    """Run time of each finished point from its log: wall seconds of the run, the CPU use
+    LAMMPS reports (below 100 % when the core was shared), core seconds = wall x use,
+    steps and atoms.  [(name, dict)]"""
+    import re
+    pat = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+    use = re.compile(r"([0-9.]+)% CPU use with (\d+) MPI tasks")
+    out = []
+    for name, v in finished(d):
+        wall = steps = atoms = procs = cpu = None
+        with open(os.path.join(d, name, "log.lammps"), errors="replace") as f:
+            lines = f.readlines()
+        for k, line in enumerate(lines):
+            m = pat.search(line)
+            if m and int(m.group(3)) > 0:
+                wall, procs, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
+                for l2 in lines[k + 1:k + 4]:
+                    u = use.search(l2)
+                    if u:
+                        cpu = float(u.group(1)) / 100.0
+        if wall is None:
+            continue
+        out.append((name, {"wall": wall, "procs": procs, "steps": steps, "atoms": atoms,
+                           "cpu_use": cpu if cpu is not None else float("nan"),
+                           "core_s": wall * procs * (min(cpu, 1.0) if cpu else 1.0),
+                           "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
+                           "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0"))}))
+    return out
+
+
+def cost_table(costs, soft):
+    """runtime.md: one row per point, and the totals of the grid, the extra realisations
+    and the stiffness checks."""
+    lines = ["| point | I | γ_s (N/m) | k_n | steps | wall (s) | CPU use | core s | µs per atom-step |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    groups = {"grid": [], "realisations": [], "stiffness checks": []}
+    for name, c in costs:
+        g = "stiffness checks" if c["kn"] != soft else ("realisations" if c["perturb"] else "grid")
+        groups[g].append(c)
+        lines.append(f"| {name} | {c['I_target']:g} | {c['gamma_s']:.3g} | {c['kn']:g} | {c['steps']} | "
+                     f"{c['wall']:.0f} | {c['cpu_use']:.0%} | {c['core_s']:.0f} | "
+                     f"{1e6 * c['core_s'] / (c['steps'] * c['atoms']):.3f} |")
+    lines += ["", "| part | points | wall, sum (h) | core hours | core s per point (median) |",
+              "|---|---|---|---|---|"]
+    for g, cs in groups.items():
+        if cs:
+            lines.append(f"| {g} | {len(cs)} | {sum(c['wall'] for c in cs) / 3600:.2f} | "
+                         f"{sum(c['core_s'] for c in cs) / 3600:.2f} | "
+                         f"{np.median([c['core_s'] for c in cs]):.0f} |")
+    return "\n".join(lines) + "\n"
+
+
 def key(r):
     return (round(r["I_target"], 9), round(r["gamma_s"], 12), r["kn"])
 
@@ -225,6 +277,146 @@ def plot_M_and_forces(d, rows, points, outdir):
     plt.close(fig)
 
 
+def read_dump(path):
+    """Frames of a LAMMPS 'dump custom' text file: [(step, box (3x2), {column: array})]."""
+    frames = []
+    with open(path) as f:
+        lines = f.read().split("\n")
+    k = 0
+    while k < len(lines) - 1:
+        if not lines[k].startswith("ITEM: TIMESTEP"):
+            k += 1
+            continue
+        step = int(lines[k + 1])
+        n = int(lines[k + 3])
+        box = np.array([[float(x) for x in lines[k + 5 + j].split()[:2]] for j in range(3)])
+        cols = lines[k + 8].split()[2:]
+        data = np.array([[float(x) for x in l.split()] for l in lines[k + 9:k + 9 + n]])
+        frames.append((step, box, {c: data[:, j] for j, c in enumerate(cols)}))
+        k += 9 + n
+    return frames
+
+
+def plot_profiles(d, rows, outdir):
+    """The study's figure 1: steady v_x(z) for every xi at the lowest I, and for every I
+    at the xi nearest 5 (the study's)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    whole = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0
+             and os.path.isfile(os.path.join(d, r["name"], "profile.dat"))]
+    if not whole:
+        return
+    soft = min(r["kn"] for r in whole)
+    whole = [r for r in whole if r["kn"] == soft]
+    lowest = min(r["I_target"] for r in whole)
+    xi5 = min({r["gamma_s"] for r in whole}, key=lambda g: abs(math.log(
+        [r["xi"] for r in whole if r["gamma_s"] == g][0] / 5)))
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5), sharey=True)
+    sets = ((axes[0], sorted((r for r in whole if r["I_target"] == lowest), key=lambda r: r["xi"]),
+             lambda r: xi_label(r["xi"]), f"I = {lowest:g}"),
+            (axes[1], sorted((r for r in whole if r["gamma_s"] == xi5), key=lambda r: r["I"]),
+             lambda r: f"I = {r['I']:.2g}", None))
+    for ax, sel, lab, title in sets:
+        colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(sel), 1)))
+        for c, r in zip(colours, sel):
+            pdir = os.path.join(d, r["name"])
+            ser = agg_analysis.read_series(os.path.join(pdir, "series.dat"))
+            pr = agg_analysis.mean_profile(agg_analysis.read_profiles(os.path.join(pdir, "profile.dat")),
+                                           ser, min(0.5, 0.5 * ser["strain_now"][-1]))
+            # bins the dilating bed reaches only part of the time are left out
+            ok = pr["count"] > 0.1 * np.median(pr["count"][pr["count"] > 0])
+            ax.plot(pr["vx_over_v"][ok], pr["zeta"][ok], "o-", ms=3, lw=0.8, color=c, label=lab(r))
+        ax.plot([0, 1], [0, 1], "k:", lw=0.8, label="uniform shear")
+        ax.set_xlabel("$v_x / v$ (top wall velocity $v$)")
+        ax.set_title(title or (xi_label(sel[0]["xi"]) if sel else ""), fontsize=9)
+        ax.legend(fontsize=7, loc="upper left")
+    axes[0].set_ylabel("height above the bottom wall crest / h")
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "profiles.png"), dpi=120)
+    plt.close(fig)
+
+
+def pick_states(rows):
+    """Runs that show the study's four states (figure 2), from the whole-run rows of the
+    soft grid: intact (least eroded at the lowest I and largest xi), elongated and eroded
+    (the largest M_g with M_e below 0.5), eroded and broken (the largest M_b with M_e
+    above 0.5, not dispersed), dispersed at once (if any run was)."""
+    w = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0]
+    if not w:
+        return []
+    soft = min(r["kn"] for r in w)
+    w = [r for r in w if r["kn"] == soft]
+    out = []
+    low = min(r["I_target"] for r in w)
+    intact = max((r for r in w if r["I_target"] == low), key=lambda r: r["xi"])
+    out.append(("intact", intact))
+    mid = [r for r in w if r["Me_end"] < 0.5 and r is not intact and not r["dispersed"]]
+    if mid:
+        out.append(("elongated, eroded", max(mid, key=lambda r: r["Mg_end"])))
+    broken = [r for r in w if r["Me_end"] >= 0.5 and not r["dispersed"]]
+    if broken:
+        out.append(("eroded and broken", max(broken, key=lambda r: r["Mb_end"])))
+    disp = [r for r in w if r["dispersed"]]
+    if disp:
+        out.append(("dispersed at once", min(disp, key=lambda r: r["xi"])))
+    return out
+
+
+def plot_snapshots(d, rows, outdir):
+    """The study's figure 2: the agglomerate's initial members in the last dump frame of
+    a few runs (x-z projection, unwrapped about their centre): still in the agglomerate
+    (blue), lost (orange), and the dry flow particles of a slab through the centre (grey).
+    Needs the runs' scene.dump (not kept in git); skipped without them."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import EllipseCollection
+    states = [(s, r) for s, r in pick_states(rows)
+              if os.path.isfile(os.path.join(d, r["name"], "scene.dump"))]
+    if not states:
+        return
+    fig, axes = plt.subplots(1, len(states), figsize=(3.0 * len(states), 4.4), squeeze=False)
+    for ax, (state, r) in zip(axes[0], states):
+        frames = read_dump(os.path.join(d, r["name"], "scene.dump"))
+        ids0 = set(frames[0][2]["id"][frames[0][2]["v_member"] > 0].astype(int))
+        step, box, a = frames[-1]
+        L = box[:, 1] - box[:, 0]
+        mem0 = np.array([int(i) in ids0 for i in a["id"]])
+        now = a["v_member"] > 0
+        # centre of the members by the mean of angles (periodic x, y)
+        c = []
+        for k, col in enumerate("xy"):
+            th = 2 * np.pi * (a[col][mem0] - box[k, 0]) / L[k]
+            c.append(box[k, 0] + L[k] * (np.arctan2(np.sin(th).mean(), np.cos(th).mean()) % (2 * np.pi)) / (2 * np.pi))
+        dx = (a["x"] - c[0] + 0.5 * L[0]) % L[0] - 0.5 * L[0]
+        dy = (a["y"] - c[1] + 0.5 * L[1]) % L[1] - 0.5 * L[1]
+        dav = 2 * np.mean(a["radius"])
+        slab = (~mem0) & (np.abs(dy) < 1.0 * dav)
+        for sel, col, alpha in ((slab, "0.75", 0.6), (mem0 & ~now, "tab:orange", 0.9), (mem0 & now, "tab:blue", 0.9)):
+            dd = 2 * a["radius"][sel] / dav
+            ax.add_collection(EllipseCollection(dd, dd, np.zeros(sel.sum()), units="xy",
+                                                offsets=np.column_stack([dx[sel] / dav, a["z"][sel] / dav]),
+                                                transOffset=ax.transData, facecolors=col, alpha=alpha,
+                                                edgecolors="none"))
+        ax.set_xlim(-0.5 * L[0] / dav, 0.5 * L[0] / dav)
+        ax.set_ylim(box[2, 0] / dav, box[2, 1] / dav)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x − centre (⟨d⟩)")
+        ser = agg_analysis.read_series(os.path.join(d, r["name"], "series.dat"))
+        strain = float(np.interp(step, ser["TimeStep"], ser["strain_now"]))
+        lost = (mem0 & ~now).sum() / max(len(ids0), 1)
+        if state.startswith("elongated") and lost == 0:
+            state = "elongated"
+        ax.set_title(f"{state}\nI = {r['I']:.2g}, {xi_label(r['xi'])}; strain {strain:.2g}, lost {100 * lost:.0f} %",
+                     fontsize=9)
+    axes[0][0].set_ylabel("z (⟨d⟩)")
+    fig.suptitle("initial members at mid-run: blue in the agglomerate, orange lost; grey: dry slab", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "snapshots.png"), dpi=120)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("dir")
@@ -297,6 +489,10 @@ def main(argv=None):
     with open(os.path.join(res, "checks.md"), "w") as f:
         f.write("\n".join(chk) + "\n")
     plot_M_and_forces(a.dir, rows, per["whole"][0], res)
+    plot_profiles(a.dir, rows, res)
+    plot_snapshots(a.dir, rows, res)
+    with open(os.path.join(res, "runtime.md"), "w") as f:
+        f.write(cost_table(cost(a.dir), soft))
     print(f"{len(rows) // len(PROTOCOLS)} runs ({len(per['whole'][0])} points at k_n = {soft:g}); "
           f"results in {res}")
     print("\n".join(lines))
