@@ -226,6 +226,7 @@ def plot_raw(points, outdir, proto):
         ax.set_xlabel("inertial number I")
         ax.set_ylabel("rate K (1/s)")
         ax.set_title(names[m] + f" ({proto}; x: dispersed at once)", fontsize=9)
+        scaling.tidy_log_axes(ax)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "rates_raw.png"), dpi=120)
@@ -271,6 +272,7 @@ def plot_M_and_forces(d, rows, points, outdir):
     ax.set_xscale("log")
     ax.set_xlabel("inertial number I")
     ax.set_ylabel(r"$\langle F_n\rangle / \sigma_p \langle d\rangle^2$ (dry–wet contacts)")
+    scaling.tidy_log_axes(ax)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "forces.png"), dpi=120)
@@ -467,7 +469,7 @@ def main(argv=None):
             return f"{e[k]:.3g} ± {e[k + '_err']:.2g}"
         return e.get(k, "–") if not isinstance(e.get(k), float) else f"{e[k]:.3g}"
     for k in ("points", "dispersed", "realisation_groups", "alpha_g", "n_g", "A_g", "alpha_b",
-              "n_b", "A_b", "alpha_e", "n_e", "A_e", "I0"):
+              "n_b", "A_b", "alpha_e", "n_e", "A_e", "I0", "scatter_g", "scatter_b", "scatter_e"):
         lines.append(f"| {k} | " + " | ".join(str(cell(p, k)) for p in names) + " |")
     lines.append("| realisation scatter of one run | " + " | ".join(
         ", ".join(f"{m}: {out[p]['scatter_rel'][m]:.2g}" for m in MODES) for p in names) + " |")

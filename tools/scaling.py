@@ -145,15 +145,42 @@ def _wls(x, y, w):
     return p[0], p[1], cov * max(chi2, 1e-300)
 
 
+def _wls_scatter(x, y, sig):
+    """Straight line through (x, y) whose points have errors sig, plus an intrinsic
+    scatter s common to all points, found so that the reduced chi^2 with errors
+    sqrt(sig^2 + s^2) is 1 (s = 0 if the errors already account for the residuals).
+    Without it, a few points whose slope errors are tiny (long, smooth runs) carry all
+    the weight whenever the points scatter more than their own errors, and the line
+    misses the others.  Returns (a, b, cov, s)."""
+    n = len(x)
+    def chi2r(s2):
+        w = 1.0 / (sig ** 2 + s2)
+        a, b, _ = _wls(x, y, w)
+        return float((((y - a - b * x) ** 2) * w).sum()) / max(n - 2, 1)
+    s2 = 0.0
+    if n > 2 and chi2r(0.0) > 1.0:
+        lo, hi = 0.0, float(np.var(y)) + float(np.max(sig)) ** 2 + 1e-300
+        while chi2r(hi) > 1.0:
+            hi *= 4.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if chi2r(mid) > 1.0 else (lo, mid)
+        s2 = hi
+    a, b, cov = _wls(x, y, 1.0 / (sig ** 2 + s2))
+    return a, b, cov, math.sqrt(s2)
+
+
 def fit_power_law(X, y, yerr):
-    """y = A X^n by weighted least squares in log-log."""
+    """y = A X^n by weighted least squares in log-log, with the intrinsic scatter of
+    _wls_scatter (returned as "scatter": relative, since it is added in log y)."""
     X, y, yerr = map(lambda a: np.asarray(a, float), (X, y, yerr))
     ok = (y > 0) & (X > 0)
     lx, ly = np.log(X[ok]), np.log(y[ok])
     sig = np.where(yerr[ok] > 0, yerr[ok] / y[ok], 1.0)
-    a, b, cov = _wls(lx, ly, 1.0 / sig ** 2)
+    a, b, cov, sc = _wls_scatter(lx, ly, sig)
     A = math.exp(a)
-    return {"A": A, "A_err": A * math.sqrt(cov[0, 0]), "n": float(b), "n_err": math.sqrt(cov[1, 1])}
+    return {"A": A, "A_err": A * math.sqrt(cov[0, 0]), "n": float(b), "n_err": math.sqrt(cov[1, 1]),
+            "scatter": sc}
 
 
 def fit_truncated_power_law(X, y, yerr, eroding):
@@ -187,9 +214,13 @@ def fit_truncated_power_law(X, y, yerr, eroding):
     s2 = max(chi2 / max(nabove - 3, 1), 1e-12)
     near = np.array([r[2] for r in results if r[0] == wrong_min and r[1] <= chi2 + s2])
     X0_err = 0.5 * (near.max() - near.min()) if near.size > 1 else 0.0
+    # the master curve through the eroding points above X0, with their intrinsic scatter
+    above = eroding & (X > X0)
+    sig = np.where(yerr[above] > 0, yerr[above] / y[above], 1.0)
+    a, b, cov, sc = _wls_scatter(np.log(X[above] - X0), np.log(y[above]), sig)
     A = math.exp(a)
     return {"A": A, "A_err": A * math.sqrt(cov[0, 0]), "n": float(b), "n_err": math.sqrt(cov[1, 1]),
-            "X0": float(X0), "X0_err": float(X0_err), "misclassified": wrong}
+            "X0": float(X0), "X0_err": float(X0_err), "misclassified": wrong, "scatter": sc}
 
 
 # ---- the whole analysis -----------------------------------------------------------------
@@ -279,6 +310,7 @@ def _analyse_mode(m, use, I, xi, fits, extra, nboot, erosion_floor):
         p = fit_power_law(X, yc, e)
     fits[f"A_{m}"], fits[f"A_{m}_err"] = p["A"], p["A_err"]
     fits[f"n_{m}"], fits[f"n_{m}_err"] = p["n"], p["n_err"]
+    fits[f"scatter_{m}"] = p["scatter"]
     extra[m] = c
 
 
@@ -298,6 +330,20 @@ CONVENTIONS = ("X_m = I^alpha_m * xi^beta_m with beta_g = beta_b = 1, beta_e = -
 
 
 # ---- figures ----------------------------------------------------------------------------
+def tidy_log_axes(ax):
+    """Log axes whose tick labels do not overlap: labels on the decades only, or on 1, 2
+    and 5 times them when an axis spans less than about a decade and a half."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    fmt = FuncFormatter(lambda v, _: f"{v:g}")
+    for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        if axis.get_scale() != "log" or min(lim) <= 0:
+            continue
+        span = math.log10(max(lim) / min(lim))
+        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if span < 1.5 else (1.0,)))
+        axis.set_major_formatter(fmt)
+        axis.set_minor_formatter(NullFormatter())
+
+
 def plot_all(rows, fits, extra, outdir):
     import matplotlib
     matplotlib.use("Agg")
@@ -325,8 +371,10 @@ def plot_all(rows, fits, extra, outdir):
                         label=f"ξ = {x0:.2g}")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("I")
+        ax.set_xlabel("inertial number I")
+        ax.set_ylabel("normalised rate $K\\,t_i$")
         ax.set_title(names[m])
+        tidy_log_axes(ax)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(f"{outdir}/rates.png", dpi=120)
@@ -340,24 +388,30 @@ def plot_all(rows, fits, extra, outdir):
             continue
         X = I ** a * xi ** BETA[m]
         y = np.array([r[f"K{m}_ti"] for r in rows])
+        ye = np.array([r[f"K{m}_ti_err"] for r in rows])
         for c, x0 in zip(colours, xis):
             s = (np.round(xi, 6) == x0) & ~disp & (y > 0)
-            ax.plot(X[s], y[s], "o", color=c, ms=4, label=f"ξ = {x0:.2g}")
+            # error bars clipped at the axis: a lower bar below zero has no logarithm
+            lo = np.minimum(ye[s], 0.95 * y[s])
+            ax.errorbar(X[s], y[s], yerr=[lo, ye[s]], fmt="o", color=c, ms=4, capsize=2,
+                        label=f"ξ = {x0:.2g}")
         xs = np.geomspace(X[~disp].min(), X[~disp].max(), 200)
         if m == "e":
             X0 = extra["X0"]
             xs = np.geomspace(max(X0 * 1.001, X[~disp].min()), X[~disp].max(), 200)
             ax.plot(xs, fits["A_e"] * np.clip(xs - X0, 1e-300, None) ** fits["n_e"], "k-",
-                    label=f"A(X-X0)^n, X0={X0:.3g}")
+                    label=f"fit {fits['A_e']:.2g} (X − {X0:.2g})^{fits['n_e']:.2f}")
             ax.axvline(X0, color="k", ls=":")
         else:
             ax.plot(xs, fits[f"A_{m}"] * xs ** fits[f"n_{m}"], "k-",
-                    label=f"A X^n, n={fits[f'n_{m}']:.2f}")
+                    label=f"fit {fits[f'A_{m}']:.2g} X^{fits[f'n_{m}']:.2f}")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(f"$I^{{{a:.2f}}}\\,\\xi^{{{BETA[m]:+g}}}$")
+        ax.set_ylabel("normalised rate $K\\,t_i$")
         ax.set_title(names[m] + f"  (α = {a:.2f} ± {fits[f'alpha_{m}_err']:.2f})", fontsize=9)
         ax.legend(fontsize=7)
+        tidy_log_axes(ax)
     fig.tight_layout()
     fig.savefig(f"{outdir}/collapse.png", dpi=120)
     plt.close(fig)
@@ -377,10 +431,11 @@ def plot_all(rows, fits, extra, outdir):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylim(xi.min() / 1.5, xi.max() * 1.5)
-    ax.set_xlabel("I")
-    ax.set_ylabel("ξ")
+    ax.set_xlabel("inertial number I")
+    ax.set_ylabel("cohesion index ξ")
     ax.legend(fontsize=7)
     ax.set_title("erosion phase diagram")
+    tidy_log_axes(ax)
     fig.tight_layout()
     fig.savefig(f"{outdir}/phase_diagram.png", dpi=120)
     plt.close(fig)

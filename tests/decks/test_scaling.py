@@ -68,6 +68,29 @@ class Synthetic(unittest.TestCase):
                         f"I0 {fits['I0']} vs {TRUE['I0']}")
         self.assertLess(abs(extra["X0"] / TRUE["X0"] - 1), 0.15)
 
+    def test_errors_that_understate_the_scatter(self):
+        """Points that scatter 20 % about the law while their errors say 0.2 %, and one point
+        60 % off the law whose error says 0.001 %: the fit must go through the cloud (about
+        half the points on each side), recover n, and report a scatter near 20 %.  (Weighted
+        by the stated errors alone, the line follows the outlier: n = -0.65 +- 0.03.)"""
+        rng = np.random.default_rng(3)
+        X = np.geomspace(0.05, 5.0, 24)
+        y = 0.1 * X ** -0.5 * np.exp(0.2 * rng.standard_normal(X.size))
+        e = 0.002 * y
+        y[1] = 0.1 * X[1] ** -0.5 * 1.6
+        e[1] = 1e-5 * y[1]
+        p = scaling.fit_power_law(X, y, e)
+        self.assertAlmostEqual(p["n"], -0.5, delta=3 * p["n_err"] + 0.02)
+        self.assertLess(p["n_err"], 0.1)
+        self.assertGreater(p["scatter"], 0.12)
+        self.assertLess(p["scatter"], 0.3)
+        above = np.mean(y > p["A"] * X ** p["n"])
+        self.assertGreater(above, 0.3)
+        self.assertLess(above, 0.7)
+        # errors that do account for the residuals: no scatter is added
+        q = scaling.fit_power_law(X, 0.1 * X ** -0.5, 0.05 * 0.1 * X ** -0.5)
+        self.assertEqual(q["scatter"], 0.0)
+
     def test_collapse_quality_is_minimal_at_truth(self):
         rows = synthetic(0.0)[:-1]
         I = np.log([r["I"] for r in rows])
