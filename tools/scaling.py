@@ -332,14 +332,14 @@ CONVENTIONS = ("X_m = I^alpha_m * xi^beta_m with beta_g = beta_b = 1, beta_e = -
 # ---- figures ----------------------------------------------------------------------------
 def tidy_log_axes(ax):
     """Log axes whose tick labels do not overlap: labels on the decades only, or on 1, 2
-    and 5 times them when an axis spans less than about a decade and a half."""
+    and 5 times them when an axis spans less than two decades."""
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
     fmt = FuncFormatter(lambda v, _: f"{v:g}")
     for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
         if axis.get_scale() != "log" or min(lim) <= 0:
             continue
         span = math.log10(max(lim) / min(lim))
-        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if span < 1.5 else (1.0,)))
+        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if span < 2.0 else (1.0,)))
         axis.set_major_formatter(fmt)
         axis.set_minor_formatter(NullFormatter())
 

@@ -6,6 +6,9 @@ analysis of their outputs (SPEC sections 5-7).
       writes DIR/points.txt (one line per run: name and its deck variables, for job
       schedulers: tools/run-point.sh DIR LINE), and the same points as LAMMPS include
       files DIR/count.in and DIR/p<NN>.in for the partition deck in.sweep.
+  sweep.py refit RESDIR
+      the scaling fits and figures again from RESDIR/results.csv (after a change of
+      the fits, when the runs themselves are no longer at hand).
   sweep.py analyse DIR [--results RESDIR]
       reads every point's series.dat (tools/agg_analysis.py), computes I, xi and the
       normalised rates K t_i with their errors, flags runs that dispersed at once, runs
@@ -157,6 +160,24 @@ COLUMNS = ["name", "I", "xi", "strain", "steady_from", "dispersed", "Kg_ti", "Kg
            "Kb_ti", "Kb_ti_err", "Ke_ti", "Ke_ti_err", "Mg_end", "Mb_end", "Me_end", "Fn", "Ft"]
 
 
+def read_table(path):
+    """results.csv (written by analyse) back into rows."""
+    import csv
+    rows = []
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            row = {}
+            for k, v in r.items():
+                if k == "name":
+                    row[k] = v
+                elif k == "dispersed":
+                    row[k] = v == "True"
+                else:
+                    row[k] = float(v)
+            rows.append(row)
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -174,6 +195,9 @@ def main(argv=None):
     p.add_argument("--perturb", default="0",
                    help="realisations: seeds of the perturbation, 0 = the prepared state (e.g. 1,2,3)")
     p.add_argument("--append", action="store_true", help="add to the points already in DIR")
+    rf = sub.add_parser("refit")
+    rf.add_argument("results")
+    rf.add_argument("--nboot", type=int, default=100)
     a = sub.add_parser("analyse")
     a.add_argument("dir")
     a.add_argument("--results", default=None)
@@ -189,14 +213,18 @@ def main(argv=None):
         total = sum(s * steps_per_strain(I, args.dt) for I, _, _, s, _ in pts)
         print(f"{len(pts)} points in {args.dir}; about {total:.3g} time steps in all")
         return
-    res = args.results or os.path.join(args.dir, "results")
-    os.makedirs(res, exist_ok=True)
-    rows = collect(args.dir, args.steady)
-    if not rows:
-        sys.exit(f"no point outputs (p*/series.dat) in {args.dir}")
-    scaling.write_table(rows, res, COLUMNS)
-    print(f"{len(rows)} runs ({sum(r['dispersed'] for r in rows)} dispersed at once); "
-          f"table in {res}/results.csv and results.md")
+    if args.cmd == "refit":
+        res = args.results
+        rows = read_table(os.path.join(res, "results.csv"))
+    else:
+        res = args.results or os.path.join(args.dir, "results")
+        os.makedirs(res, exist_ok=True)
+        rows = collect(args.dir, args.steady)
+        if not rows:
+            sys.exit(f"no point outputs (p*/series.dat) in {args.dir}")
+        scaling.write_table(rows, res, COLUMNS)
+        print(f"{len(rows)} runs ({sum(r['dispersed'] for r in rows)} dispersed at once); "
+              f"table in {res}/results.csv and results.md")
     try:
         fits, extra = scaling.analyse(rows, nboot=args.nboot)
     except (ValueError, np.linalg.LinAlgError) as e:

@@ -91,6 +91,24 @@ class Synthetic(unittest.TestCase):
         q = scaling.fit_power_law(X, 0.1 * X ** -0.5, 0.05 * 0.1 * X ** -0.5)
         self.assertEqual(q["scatter"], 0.0)
 
+    def test_refit_reads_the_table_back(self):
+        """sweep.py refit fits from results.csv: the table must give back the rows that
+        were written (floats to the last bit), so refitting reproduces the fits."""
+        import tempfile
+        import sweep
+        rows = synthetic(0.05)
+        for k, r in enumerate(rows):
+            r.setdefault("dispersed", False)
+            r["name"] = f"p{k:02d}"
+        cols = ["name", "I", "xi", "dispersed"] + [f"K{m}_ti{e}" for m in "gbe" for e in ("", "_err")]
+        with tempfile.TemporaryDirectory() as d:
+            scaling.write_table(rows, d, cols)
+            back = sweep.read_table(os.path.join(d, "results.csv"))
+        self.assertEqual([{c: r[c] for c in cols} for r in rows], back)
+        a, _ = scaling.analyse(rows, nboot=5)
+        b, _ = scaling.analyse(back, nboot=5)
+        self.assertEqual(a, b)
+
     def test_collapse_quality_is_minimal_at_truth(self):
         rows = synthetic(0.0)[:-1]
         I = np.log([r["I"] for r in rows])
