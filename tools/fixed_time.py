@@ -263,20 +263,101 @@ def plot_M_and_forces(d, rows, points, outdir):
         fig.tight_layout()
         fig.savefig(os.path.join(outdir, fname), dpi=120)
         plt.close(fig)
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     xis = sorted({round(p["xi"], 2) for p in points})
     colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(xis), 1)))
-    for c, x0 in zip(colours, xis):
-        s = sorted((p for p in points if round(p["xi"], 2) == x0), key=lambda p: p["I"])
-        ax.plot([p["I"] for p in s], [p["Fn"] for p in s], "o-", color=c, label=xi_label(x0))
-    ax.set_xscale("log")
-    ax.set_xlabel("inertial number I")
-    ax.set_ylabel(r"$\langle F_n\rangle / \sigma_p \langle d\rangle^2$ (dry–wet contacts)")
-    scaling.tidy_log_axes(ax)
-    ax.legend(fontsize=7)
+    for ax, k, lab in ((axes[0], "Fn", "n"), (axes[1], "Ft", "t")):
+        for c, x0 in zip(colours, xis):
+            s = sorted((p for p in points if round(p["xi"], 2) == x0), key=lambda p: p["I"])
+            ax.plot([p["I"] for p in s], [p[k] for p in s], "o-", color=c, label=xi_label(x0))
+        ax.axhline(1.0, color="gray", lw=0.8, ls=":")
+        ax.set_xscale("log")
+        ax.set_xlabel("inertial number I")
+        ax.set_ylabel(rf"$\langle f_{lab}\rangle / \sigma_p \langle d\rangle^2$ (dry–wet contacts)")
+        scaling.tidy_log_axes(ax)
+    axes[0].legend(fontsize=7)
+    axes[0].set_title("normal force (dotted: the confining force)", fontsize=9)
+    axes[1].set_title("tangential force", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "forces.png"), dpi=120)
     plt.close(fig)
+
+
+STUDY_ALPHA = {"g": 1.0, "b": 1.0, "e": 0.25}
+
+
+def study_combination(points):
+    """The master curves at the study's combinations (SPEC 7: xi I for g and b, I^(1/4)/xi
+    for e), alpha fixed, A and n (and X0) fitted: {m: (X, fit)}.  Beside the collapse at
+    the fitted alpha, this says how far the study's own scaling carries our data."""
+    use = [p for p in points if not p["dispersed"]]
+    I = np.array([p["I"] for p in use])
+    xi = np.array([p["xi"] for p in use])
+    out = {}
+    for m in MODES:
+        X = I ** STUDY_ALPHA[m] * xi ** scaling.BETA[m]
+        y = np.array([p[f"K{m}_ti"] for p in use])
+        e = np.array([p[f"K{m}_ti_err"] for p in use])
+        try:
+            if m == "e":
+                er = (y > 0) & (y > 2 * np.abs(e))
+                f = scaling.fit_truncated_power_law(X, np.where(er, y, 0.0), e, er)
+            else:
+                f = scaling.fit_power_law(X, y, e)
+        except (ValueError, np.linalg.LinAlgError):
+            f = None
+        out[m] = (X, y, e, f)
+    return out
+
+
+def plot_study_combination(points, outdir, proto):
+    """The study's figure 7: K t_i against xi I (g, b) and I^(1/4)/xi (e), linear and
+    log-log, with the master curve fitted at that combination."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sc = study_combination(points)
+    use = [p for p in points if not p["dispersed"]]
+    xis = sorted({round(p["xi"], 2) for p in use})
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(xis), 1)))
+    xlab = {"g": r"$\xi\, I$", "b": r"$\xi\, I$", "e": r"$I^{1/4} / \xi$"}
+    names = {"g": "elongation", "b": "breakage", "e": "erosion"}
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
+    for col, m in enumerate(MODES):
+        X, y, e, f = sc[m]
+        for row in (0, 1):
+            ax = axes[row][col]
+            for c, x0 in zip(colours, xis):
+                s = np.array([round(p["xi"], 2) == x0 for p in use])
+                if row == 1:
+                    s &= y > 0
+                lo = np.minimum(e[s], 0.95 * y[s]) if row == 1 else e[s]
+                ax.errorbar(X[s], y[s], yerr=[lo, e[s]], fmt="o", ms=4, capsize=2, color=c,
+                            label=xi_label(x0))
+            if f is not None:
+                if m == "e":
+                    xs = np.geomspace(f["X0"] * 1.001, X.max(), 200) if f["X0"] > 0 else np.geomspace(X.min(), X.max(), 200)
+                    ys = f["A"] * np.clip(xs - f["X0"], 1e-300, None) ** f["n"]
+                    lab = f"fit {f['A']:.2g} (X − {f['X0']:.2g})^{f['n']:.2f}"
+                    ax.axvline(f["X0"], color="k", ls=":", lw=0.8)
+                else:
+                    xs = np.geomspace(X.min(), X.max(), 200)
+                    ys = f["A"] * xs ** f["n"]
+                    lab = f"fit {f['A']:.2g} X^{f['n']:.2f} (± {f['n_err']:.2f})"
+                ax.plot(xs, ys, "k-", lw=1.2, label=lab)
+            if row == 1:
+                ax.set_xscale("log")
+                ax.set_yscale("log")
+                scaling.tidy_log_axes(ax)
+            ax.set_xlabel(xlab[m])
+            ax.set_ylabel(rf"$K_{m}\, t_i$ ({names[m]})")
+        axes[0][col].legend(fontsize=7)
+    fig.suptitle(f"normalised rates at the study's combinations ({proto} run fits; top linear, bottom log–log)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "study_combination.png"), dpi=120)
+    plt.close(fig)
+    return {m: sc[m][3] for m in MODES}
 
 
 def read_dump(path):
@@ -458,6 +539,11 @@ def main(argv=None):
             entry["no_fit"] = str(e)
         out[proto] = entry
         obs[proto] = observations.observations(pts, entry)
+        sf = plot_study_combination(pts, sub, proto)
+        for m in MODES:
+            if sf[m] is not None:
+                entry[f"n_{m}_study_X"] = sf[m]["n"]
+                entry[f"n_{m}_study_X_err"] = sf[m]["n_err"]
         if proto == "whole":
             plot_raw(pts, res, proto)
     with open(os.path.join(res, "fits.json"), "w") as f:
@@ -469,7 +555,8 @@ def main(argv=None):
             return f"{e[k]:.3g} ± {e[k + '_err']:.2g}"
         return e.get(k, "–") if not isinstance(e.get(k), float) else f"{e[k]:.3g}"
     for k in ("points", "dispersed", "realisation_groups", "alpha_g", "n_g", "A_g", "alpha_b",
-              "n_b", "A_b", "alpha_e", "n_e", "A_e", "I0", "scatter_g", "scatter_b", "scatter_e"):
+              "n_b", "A_b", "alpha_e", "n_e", "A_e", "I0", "scatter_g", "scatter_b", "scatter_e",
+              "n_g_study_X", "n_b_study_X", "n_e_study_X"):
         lines.append(f"| {k} | " + " | ".join(str(cell(p, k)) for p in names) + " |")
     lines.append("| realisation scatter of one run | " + " | ".join(
         ", ".join(f"{m}: {out[p]['scatter_rel'][m]:.2g}" for m in MODES) for p in names) + " |")
