@@ -252,14 +252,27 @@ def plot_M_and_forces(d, rows, points, outdir):
         colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(sel), 1)))
         for c, r in zip(colours, sel):
             s = agg_analysis.read_series(os.path.join(d, r["name"], "series.dat"))
+            g = s["strain_now"]
+            half = half_eroded(s)
             for ax, m in zip(axes[0], modes):
-                ax.plot(s["strain_now"], s[f"M{m}"], color=c, lw=1.2, label=xi_label(r["xi"]))
+                ax.plot(g, s[f"M{m}"], color=c, lw=1.2, label=xi_label(r["xi"]))
+                # the linear fits of the whole run (dashed) and, if the agglomerate was
+                # half eroded within T, of the window before (dotted)
+                for end, ls in ((None, "--"), (half, ":")):
+                    w = g <= end if end is not None else np.ones_like(g, bool)
+                    if end is None or w.sum() >= MIN_SAMPLES:
+                        k, b = np.polyfit(g[w], s[f"M{m}"][w], 1)
+                        ax.plot(g[w][[0, -1]], b + k * g[w][[0, -1]], ls, color=c, lw=0.9)
         for ax, m in zip(axes[0], modes):
+            ax.plot([], [], "k--", lw=0.9, label="fit, whole run")
+            if any(half_eroded(agg_analysis.read_series(os.path.join(d, r["name"], "series.dat")))
+                   for r in sel):
+                ax.plot([], [], "k:", lw=0.9, label="fit before half eroded")
             ax.set_xlabel("shear strain")
             ax.set_ylabel(f"$M_{m}$")
             ax.set_title(f"I = {np.mean([r['I'] for r in sel]):.2g}, T = {sel[0]['duration']:g} s",
                          fontsize=9)
-        axes[0][0].legend(fontsize=7)
+        axes[0][0].legend(fontsize=7, ncol=2)
         fig.tight_layout()
         fig.savefig(os.path.join(outdir, fname), dpi=120)
         plt.close(fig)
