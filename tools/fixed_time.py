@@ -105,7 +105,10 @@ def cost(d):
     out = []
     for name, v in finished(d):
         wall = steps = atoms = procs = cpu = None
-        with open(os.path.join(d, name, "log.lammps"), errors="replace") as f:
+        log = os.path.join(d, name, "log.lammps")
+        if not os.path.isfile(log):
+            continue    # logs are not kept in git: a clone has the results, not the costs
+        with open(log, errors="replace") as f:
             lines = f.readlines()
         for k, line in enumerate(lines):
             m = pat.search(line)
@@ -593,8 +596,10 @@ def main(argv=None):
     plot_M_and_forces(a.dir, rows, per["whole"][0], res)
     plot_profiles(a.dir, rows, res)
     plot_snapshots(a.dir, rows, res)
-    with open(os.path.join(res, "runtime.md"), "w") as f:
-        f.write(cost_table(cost(a.dir), soft))
+    costs = cost(a.dir)
+    if costs:
+        with open(os.path.join(res, "runtime.md"), "w") as f:
+            f.write(cost_table(costs, soft))
     print(f"{len(rows) // len(PROTOCOLS)} runs ({len(per['whole'][0])} points at k_n = {soft:g}); "
           f"results in {res}")
     print("\n".join(lines))

@@ -3,6 +3,7 @@ point each), the same deck serially with one partition (two points in its loop,
 through 'clear'), and the points file for job schedulers; each point leaves its
 log and series, and the analysis makes one result row per point."""
 import csv
+import math
 import os
 import shutil
 import subprocess
@@ -125,6 +126,81 @@ class FitWindow(unittest.TestCase):
         # never half eroded, or too early to fit: no window (the whole run)
         self.assertIsNone(fixed_time.half_eroded({"strain_now": strain, "Me": 0.4 * me}))
         self.assertIsNone(fixed_time.half_eroded({"strain_now": strain, "Me": np.ones(401)}))
+
+
+class FixedTimeAnalysis(unittest.TestCase):
+    """fixed_time.py end to end on a sweep made from one committed run of the fixed-time
+    sweep: three realisations whose M curves are the run's scaled by known factors (so
+    each K t_i scales by the factor), and a stiffness check (another k_n).  The pooled
+    realisation scatter must be the factors' relative sd, the point's error must combine
+    it with the slopes' own errors, the check must be compared with the soft run, and
+    every table and figure must be written (without logs, as in a clone)."""
+
+    FACTORS = (1.0, 1.2, 0.8, 1.1)
+
+    def test_realisations_and_checks(self):
+        import gzip
+        import json
+        import numpy as np
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import fixed_time
+        src = os.path.join(SCENE, "sweeps", "fixed-time", "p11")
+        if not os.path.isfile(os.path.join(src, "series.dat.gz")):
+            self.skipTest("the committed run p11 is not there")
+        with gzip.open(os.path.join(src, "series.dat.gz"), "rt") as f:
+            text = f.read().splitlines()
+        head = [l for l in text if l.startswith("#")]
+        names = head[-1][1:].split()
+        data = np.loadtxt([l for l in text if not l.startswith("#")], ndmin=2)
+        cols = [names.index(c) for c in ("v_Mg", "v_Mb", "v_Me")]
+        d = tempfile.mkdtemp(prefix="captest-fixedtime-")
+        self.addCleanup(shutil.rmtree, d)
+        base = "-var I_target 0.005 -var gamma_s 0.02673803044 -var duration 3"
+        lines = []
+        runs = [(k, 1e5, f) for k, f in enumerate(self.FACTORS)] + [(0, 1e6, 1.3)]
+        for n, (k, kn, f) in enumerate(runs, 1):
+            name = f"p{n}"
+            os.makedirs(os.path.join(d, name))
+            x = data.copy()
+            x[:, cols] *= f
+            with gzip.open(os.path.join(d, name, "series.dat.gz"), "wt") as g:
+                g.write("\n".join(head) + "\n")
+                np.savetxt(g, x, fmt="%.10g")
+            shutil.copy(os.path.join(src, "profile.dat"), os.path.join(d, name))
+            with open(os.path.join(d, name, "done"), "w") as g:
+                g.write("1\n")
+            lines.append(f"{name} {base} -var kn {kn:g}" + (f" -var perturb {k}" if k else ""))
+        with open(os.path.join(d, "points.txt"), "w") as g:
+            g.write("# test\n" + "\n".join(lines) + "\n")
+        res = os.path.join(d, "results")
+        fixed_time.main([d, "--results", res, "--nboot", "5"])
+        with open(os.path.join(res, "fits.json")) as g:
+            fits = json.load(g)
+        rel = np.std(self.FACTORS, ddof=1) / np.mean(self.FACTORS)
+        rows = fixed_time.runs(d)
+        for proto, _, _ in fixed_time.PROTOCOLS:
+            e = fits[proto]
+            self.assertEqual(e["points"], 1)
+            self.assertEqual(e["realisation_groups"], 1)
+            for m in ("g", "b", "e"):
+                self.assertAlmostEqual(e["scatter_rel"][m], rel, places=9, msg=(proto, m))
+            scatter, _ = fixed_time.realisation_scatter(rows, proto)
+            p = fixed_time.point_rows(rows, proto, 1e5, scatter)[0]
+            own = [r for r in rows if r["protocol"] == proto and r["kn"] == 1e5]
+            for m in ("g", "b", "e"):
+                y = np.array([r[f"K{m}_ti"] for r in own])
+                se = np.array([r[f"K{m}_ti_serr"] for r in own])
+                self.assertAlmostEqual(p[f"K{m}_ti"], y.mean(), places=12)
+                want = math.sqrt(np.mean(se ** 2) + (rel * y.mean()) ** 2) / 2.0
+                self.assertAlmostEqual(p[f"K{m}_ti_err"], want, places=12)
+        with open(os.path.join(res, "checks.md")) as g:
+            chk = g.read()
+        self.assertIn("| 1e+06 |", chk)
+        self.assertNotIn("not run", chk)
+        for f in ("runs.csv", "fits.md", "observations.md", "rates_raw.png", "forces.png",
+                  "profiles.png", "M_gb_lowest_I.png"):
+            self.assertTrue(os.path.isfile(os.path.join(res, f)), f)
+        self.assertFalse(os.path.exists(os.path.join(res, "runtime.md")))     # no logs
 
 
 if __name__ == "__main__":
