@@ -102,27 +102,40 @@ def cost(d):
     import re
     pat = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
     use = re.compile(r"([0-9.]+)% CPU use with (\d+) MPI tasks")
+    import glob
     out = []
     for name, v in finished(d):
-        wall = steps = atoms = procs = cpu = None
-        log = os.path.join(d, name, "log.lammps")
-        if not os.path.isfile(log):
+        # a point stopped and continued has a log per part (log.lammps, log.<step>.lammps)
+        logs = sorted(glob.glob(os.path.join(d, name, "log*.lammps")))
+        if not logs:
             continue    # logs are not kept in git: a clone has the results, not the costs
-        with open(log, errors="replace") as f:
-            lines = f.readlines()
-        for k, line in enumerate(lines):
-            m = pat.search(line)
-            if m and int(m.group(3)) > 0:
-                wall, procs, steps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
-                for l2 in lines[k + 1:k + 4]:
-                    u = use.search(l2)
-                    if u:
-                        cpu = float(u.group(1)) / 100.0
-        if wall is None:
+        wall = steps = core = 0.0
+        atoms = procs = None
+        uses = []
+        for log in logs:
+            with open(log, errors="replace") as f:
+                lines = f.readlines()
+            part = None
+            for k, line in enumerate(lines):
+                m = pat.search(line)
+                if m and int(m.group(3)) > 0:
+                    part = [float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4)), None]
+                    for l2 in lines[k + 1:k + 4]:
+                        u = use.search(l2)
+                        if u:
+                            part[4] = float(u.group(1)) / 100.0
+            if part is None:
+                continue
+            w, procs, n, atoms, cpu = part
+            wall += w
+            steps += n
+            core += w * procs * (min(cpu, 1.0) if cpu else 1.0)
+            uses.append(cpu if cpu is not None else float("nan"))
+        if not steps:
             continue
-        out.append((name, {"wall": wall, "procs": procs, "steps": steps, "atoms": atoms,
-                           "cpu_use": cpu if cpu is not None else float("nan"),
-                           "core_s": wall * procs * (min(cpu, 1.0) if cpu else 1.0),
+        out.append((name, {"wall": wall, "procs": procs, "steps": int(steps), "atoms": atoms,
+                           "cpu_use": core / (wall * procs) if wall else float("nan"),
+                           "core_s": core, "parts": len(uses),
                            "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
                            "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0"))}))
     return out

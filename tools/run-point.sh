@@ -3,6 +3,11 @@
 # counted) of DIR/points.txt, written by tools/sweep.py points DIR.  For a job
 # scheduler, e.g. SLURM: sbatch --array=1-16 --wrap "bash tools/run-point.sh DIR \$SLURM_ARRAY_TASK_ID"
 #   NP=ranks (default 1); the prepared agglomerate named in the points (-var bed) must exist.
+#   CHECKPOINT=N: a restart every N steps (in.shear's -var checkpoint), so that a point
+#     that was stopped (killed, out of time) continues from its newest complete
+#     checkpoint when it is run again, instead of from the start;
+#   MAXSTEPS=M: stop after M steps of this invocation (a batch time limit), resumable.
+# Exit status: 0 finished, 3 stopped and resumable, 1 failed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 dir=$1; line=$2; NP=${NP:-1}
@@ -17,9 +22,46 @@ spec=$(grep -v '^#' "$dir/points.txt" | sed -n "${line}p")
 name=${spec%% *}; vars=${spec#* }
 out=$(cd "$dir" && pwd)/$name
 mkdir -p "$out"
-cmd=("$LMP" -in in.shear -var plugin "$PLUGIN" -log "$out/log.lammps")
+load=1
+[[ " $vars " == *" -var load 0 "* ]] && load=0
+
+# the step of a checkpoint, if LAMMPS reads it whole (a checkpoint being written when
+# the run was killed is cut short and does not read)
+restart_step() {
+  printf '%s\n' 'if "${load} == 1" then "plugin load ${plugin}"' 'read_restart ${file}' \
+    'print "CHECKPOINT_STEP $(step)"' > "$out/.check.in"
+  local o
+  o=$(OMP_NUM_THREADS=1 "$LMP" -in "$out/.check.in" -var load "$load" -var plugin "$PLUGIN" \
+      -var file "$1" -log none 2>&1) || return 1
+  printf '%s\n' "$o" | sed -n 's/^CHECKPOINT_STEP \([0-9]*\)$/\1/p' | tail -1
+}
+
+resume=0; log=$out/log.lammps
+best=""; bstep=-1
+for f in "$out"/checkpoint.a.restart "$out"/checkpoint.b.restart "$out"/checkpoint.c.restart; do
+  [ -f "$f" ] || continue
+  st=$(restart_step "$f") || continue
+  [ -n "$st" ] && [ "$st" -gt "$bstep" ] && { best=$f; bstep=$st; }
+done
+if [ -n "$best" ]; then
+  ln -sf "$(basename "$best")" "$out/resume.restart"
+  resume=1; log=$out/log.$bstep.lammps
+  echo "run-point: $name continues from step $bstep ($(basename "$best"))"
+fi
+cmd=("$LMP" -in in.shear -var plugin "$PLUGIN" -log "$log")
 [ "$NP" -gt 1 ] && cmd=(mpirun --allow-run-as-root --oversubscribe -np "$NP" "${cmd[@]}")
 cd "$here/examples/agglomerate-shear"
+screen=$out/screen; [ "$resume" = 1 ] && screen=$out/screen.$bstep
 # shellcheck disable=SC2086
-OMP_NUM_THREADS=1 "${cmd[@]}" $vars > "$out/screen" 2>&1 || { tail -20 "$out/screen"; exit 1; }
+OMP_NUM_THREADS=1 "${cmd[@]}" $vars -var resume "$resume" -var checkpoint "${CHECKPOINT:-0}" \
+  -var maxsteps "${MAXSTEPS:-0}" > "$screen" 2>&1 || { tail -20 "$screen"; exit 1; }
+if grep -q '^STAGE shear stopped' "$log"; then
+  echo "run-point: $name $(grep '^STAGE shear stopped' "$log" | tail -1 | cut -c7-)"
+  exit 3
+fi
+grep -q '^STAGE shear done' "$log" || { tail -20 "$screen"; exit 1; }
+if [ "$resume" = 1 ]; then
+  python3 "$here/tools/join_parts.py" "$out"
+fi
+rm -f "$out"/checkpoint.[abc].restart "$out/resume.restart" "$out/.check.in"
 echo "run-point: $name done ($out)"

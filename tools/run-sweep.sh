@@ -4,6 +4,9 @@
 # DIR/pNN/done and is skipped, so the same command continues a sweep that was stopped
 # (kill it, or run out of time) from the points file.  A finished point's series.dat is
 # compressed to series.dat.gz (what tools/sweep.py analyse reads, and what is committed).
+# With CHECKPOINT=N (steps) a point that is stopped continues from its last checkpoint
+# when the runner is started again (tools/run-point.sh); MAXSTEPS=M stops each point
+# after M steps of one invocation.
 # Run one runner per DIR at a time; KEEP_CLAIMS=1 adds workers to a runner that is
 # already going (its claims are kept, so the new workers take other points).
 #   bash tools/run-sweep.sh DIR [JOBS]
@@ -21,10 +24,17 @@ worker() {
     [ -f "$dir/$name/done" ] && continue
     mkdir "$claims/$name" 2>/dev/null || continue      # another worker has it
     t0=$(date +%s)
-    if bash "$here/tools/run-point.sh" "$dir" "$line" > "$claims/$name/out" 2>&1; then
+    bash "$here/tools/run-point.sh" "$dir" "$line" > "$claims/$name/out" 2>&1
+    rc=$?
+    # wall seconds of every invocation of a point that was stopped and continued
+    prev=$(cat "$dir/$name/elapsed" 2>/dev/null || echo 0)
+    echo "$(( prev + $(date +%s) - t0 ))" > "$dir/$name/elapsed"
+    if [ "$rc" = 0 ]; then
       gzip -f "$dir/$name/series.dat"
-      echo "$(( $(date +%s) - t0 ))" > "$dir/$name/done"
+      mv "$dir/$name/elapsed" "$dir/$name/done"
       echo "run-sweep: $name done in $(cat "$dir/$name/done") s"
+    elif [ "$rc" = 3 ]; then
+      echo "run-sweep: $name stopped, resumable: $(tail -1 "$claims/$name/out")"
     else
       echo "run-sweep: $name FAILED (see $dir/$name/screen)"; cat "$claims/$name/out"
     fi

@@ -101,6 +101,78 @@ class Sweep(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stdout[-3000:])
         self.analyse(d, 1)
 
+    def run_point(self, d, **env):
+        return subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, "1"],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                              env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, **env))
+
+    def test_stop_and_continue(self):
+        """A point stopped after MAXSTEPS (a batch limit) whose newest checkpoint was cut
+        short (killed while writing) continues from the newest complete one; the joined
+        outputs have every sample of the uninterrupted run once, the same up to the
+        checkpoint; the counters and the clock go on from the checkpoint, not from zero."""
+        import numpy as np
+        ref, d = self.points("uninterrupted", n_I=1), self.points("stopped", n_I=1)
+        # the same checkpoints in both: LAMMPS re-neighbours on the steps it writes one
+        p = self.run_point(ref, CHECKPOINT="3000")
+        self.assertEqual(p.returncode, 0, p.stdout[-3000:])
+        p = self.run_point(d, CHECKPOINT="3000", MAXSTEPS="8000")
+        self.assertEqual(p.returncode, 3, p.stdout[-3000:])
+        out = os.path.join(d, "p1")
+        import re
+        stop = int(re.search(r"stopped at step (\d+) of", p.stdout).group(1))
+        def text(path):
+            with open(path) as f:
+                return f.read()
+        log = text(os.path.join(out, "log.lammps"))
+        nfreq = int(re.search(r"^fix\s+prof flow ave/chunk 10 \d+ (\d+)", log, re.M).group(1))
+        # stops and checkpoints fall on whole profile windows
+        every = nfreq * math.ceil(3000 / nfreq)
+        self.assertEqual(stop, nfreq * math.ceil(8000 / nfreq))
+        resume = every * (stop // every)
+        self.assertLess(resume, stop)
+        for f in ("a", "b", "c"):
+            self.assertTrue(os.path.isfile(os.path.join(out, f"checkpoint.{f}.restart")), f)
+        # a checkpoint cut short while it was written: the continuation must skip it
+        c = os.path.join(out, "checkpoint.c.restart")
+        with open(c, "r+b") as f:
+            f.truncate(os.path.getsize(c) // 2)
+        p = self.run_point(d, CHECKPOINT="3000")
+        self.assertEqual(p.returncode, 0, p.stdout[-3000:])
+        self.assertIn(f"continues from step {resume}", p.stdout)
+        self.assertIn(f"series.dat: {(stop - resume) // 200} records after the restart step replaced by",
+                      p.stdout)
+        left = [f for f in os.listdir(out) if f.startswith(("checkpoint", "resume", "series.", "profile.", "scene."))
+                and f not in ("series.dat", "profile.dat", "scene.dump")]
+        self.assertEqual(left, [])
+        self.assertTrue(os.path.isfile(os.path.join(out, f"log.{resume}.lammps")))
+
+        def series(path):
+            with open(path) as f:
+                names = [l for l in f if l.startswith("# TimeStep")][0][1:].split()
+            return {n: c for n, c in zip(names, np.loadtxt(path, comments="#", ndmin=2).T)}
+        a, b = series(os.path.join(ref, "p1", "series.dat")), series(os.path.join(out, "series.dat"))
+        np.testing.assert_array_equal(a["TimeStep"], b["TimeStep"])
+        upto = a["TimeStep"] <= resume
+        for k in a:
+            np.testing.assert_array_equal(a[k][upto], b[k][upto], err_msg=k)
+        for k in ("v_Nwet0", "v_B0"):
+            self.assertEqual(len(set(b[k])), 1, k)
+        # bridges now = formed - ruptured - drained, all cumulative over both parts
+        np.testing.assert_array_equal(b["v_nbr"], b["v_nform"] - b["v_nrupt"] - b["v_ndrain"])
+        self.assertTrue((np.diff(b["v_nform"]) >= 0).all() and (np.diff(b["v_nrupt"]) >= 0).all())
+        v = float([l.split()[-1] for l in text(os.path.join(out, "shear.vars")).splitlines()
+                   if l.startswith("variable v equal")][0])
+        dt = 7e-7
+        np.testing.assert_allclose(b["v_strain_now"] * b["v_h"] / v, b["TimeStep"] * dt, rtol=1e-4, atol=1e-12)
+
+        def blocks(path):
+            return [int(l.split()[0]) for l in text(path).splitlines()
+                    if l.strip() and not l.startswith("#") and len(l.split()) == 3]
+        self.assertEqual(blocks(os.path.join(ref, "p1", "profile.dat")), blocks(os.path.join(out, "profile.dat")))
+        frames = lambda f: text(f).splitlines().count("ITEM: TIMESTEP")
+        self.assertEqual(frames(os.path.join(ref, "p1", "scene.dump")), frames(os.path.join(out, "scene.dump")))
+
 
 class FitWindow(unittest.TestCase):
     """fixed_time.py's window "before half eroded" on a synthetic run whose erosion grows
