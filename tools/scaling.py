@@ -293,10 +293,16 @@ def _analyse_mode(m, use, I, xi, fits, extra, nboot, erosion_floor):
         # fewest points on the wrong side of the best threshold, the best collapse
         c = separating_alpha(I, xi, eroding, c, yc)
     X = I ** c["alpha"] * xi ** BETA[m]
+    p = fit_truncated_power_law(X, yc, e, eroding) if m == "e" else fit_power_law(X, yc, e)
+    if p["scatter"] > 0 and nboot > 0:
+        # the runs scatter about the master curve more than their slope errors say: the
+        # bootstrap of alpha redraws each rate within that scatter too
+        eff = np.sqrt(e ** 2 + (p["scatter"] * np.abs(yc)) ** 2)
+        c2 = collapse(I, xi, yc, eff, BETA[m], nboot=nboot)
+        c = dict(c, alpha_err=max(c["alpha_err"], c2["alpha_err"]))
     fits[f"alpha_{m}"] = c["alpha"]
     fits[f"alpha_{m}_err"] = c["alpha_err"]
     if m == "e":
-        p = fit_truncated_power_law(X, yc, e, eroding)
         X0 = p["X0"]
         a = c["alpha"]
         I0 = X0 ** (1.0 / a) if X0 > 0 else 0.0
@@ -306,8 +312,6 @@ def _analyse_mode(m, use, I, xi, fits, extra, nboot, erosion_floor):
             dI0 = I0 * math.hypot(p["X0_err"] / (a * X0), math.log(X0) * c["alpha_err"] / a ** 2)
         fits["I0"], fits["I0_err"] = I0, dI0
         extra["X0"], extra["X0_err"], extra["misclassified"] = X0, p["X0_err"], p["misclassified"]
-    else:
-        p = fit_power_law(X, yc, e)
     fits[f"A_{m}"], fits[f"A_{m}_err"] = p["A"], p["A_err"]
     fits[f"n_{m}"], fits[f"n_{m}_err"] = p["n"], p["n_err"]
     fits[f"scatter_{m}"] = p["scatter"]

@@ -91,6 +91,20 @@ class Synthetic(unittest.TestCase):
         q = scaling.fit_power_law(X, 0.1 * X ** -0.5, 0.05 * 0.1 * X ** -0.5)
         self.assertEqual(q["scatter"], 0.0)
 
+    def test_alpha_error_counts_the_scatter(self):
+        """Rates that scatter 10 % with errors that say 0.1 %: the bootstrap error of alpha
+        must reflect the scatter (as with errors that say 10 %), not the stated errors."""
+        rows = synthetic(0.10)
+        under = [dict(r) for r in rows]
+        for r in under:
+            for m in ("g", "b"):
+                r[f"K{m}_ti_err"] = 1e-3 * abs(r[f"K{m}_ti"])
+        honest, _ = scaling.analyse(rows, nboot=40)
+        low, _ = scaling.analyse(under, nboot=40)
+        for m in ("g", "b"):
+            self.assertGreater(low[f"alpha_{m}_err"], 0.3 * honest[f"alpha_{m}_err"], m)
+            self.assertGreater(low[f"scatter_{m}"], 0.05, m)
+
     def test_refit_reads_the_table_back(self):
         """sweep.py refit fits from results.csv: the table must give back the rows that
         were written (floats to the last bit), so refitting reproduces the fits."""
