@@ -275,5 +275,44 @@ class FixedTimeAnalysis(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(res, "runtime.md")))     # no logs
 
 
+class SizeEffect(unittest.TestCase):
+    """size_effect.py on two committed runs of the fixed-time sweep: each ratio must be the
+    ratio of the two runs' own K t_i (as fitted by agg_analysis), with the propagated
+    relative errors of both slopes."""
+
+    def test_ratio_of_the_fits(self):
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import agg_analysis
+        import size_effect
+        base = os.path.join(SCENE, "sweeps", "fixed-time")
+        names = ("p03", "p11")
+        if not all(os.path.isfile(os.path.join(base, n, "series.dat.gz")) for n in names):
+            self.skipTest("the committed runs are not there")
+        d = tempfile.mkdtemp(prefix="captest-size-")
+        self.addCleanup(shutil.rmtree, d)
+        lines = []
+        for n in names:
+            os.makedirs(os.path.join(d, n))
+            for f in ("series.dat.gz", "profile.dat", "done"):
+                shutil.copy(os.path.join(base, n, f), os.path.join(d, n))
+            lines.append(f"{n} -var I_target 0.3 -var gamma_s 0.1")
+        with open(os.path.join(d, "points.txt"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+        size_effect.main([d])
+        with open(os.path.join(d, "results", "size_effect.md")) as f:
+            table = f.read()
+        r0 = agg_analysis.analyse(os.path.join(d, names[0]), start=0.0)
+        r1 = agg_analysis.analyse(os.path.join(d, names[1]), start=0.0)
+        row = [l for l in table.splitlines() if l.startswith(f"| {names[1]} | whole |")][0]
+        cells = [c.strip() for c in row.strip("|").split("|")][2:]
+        for c, m in zip(cells, ("g", "b", "e")):
+            q, e = (float(x) for x in c.split("±"))
+            a, b = r1[f"K_{m}_ti"], r0[f"K_{m}_ti"]
+            self.assertAlmostEqual(q, a.slope / b.slope, delta=0.006 * abs(a.slope / b.slope) + 0.005)
+            want = abs(a.slope / b.slope) * math.hypot(a.slope_err / a.slope, b.slope_err / b.slope)
+            self.assertAlmostEqual(e, want, delta=0.006 * want + 0.005)
+        self.assertTrue(os.path.isfile(os.path.join(d, "results", "size_effect.png")))
+
+
 if __name__ == "__main__":
     unittest.main()
