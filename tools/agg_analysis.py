@@ -140,9 +140,10 @@ def mean_profile(profiles, series, start=1.0, margin=1.0):
             "gdot_profile": fit.slope * v / h, "h": h, "v": v, "nprofiles": len(sel)}
 
 
-def analyse(outdir, start=1.0, dt=None, end=None):
-    """The run in outdir, its means and rates over strain [start, end] (end: the run's)."""
-    s = read_series(os.path.join(outdir, "series.dat"))
+def analyse(outdir, start=1.0, dt=None, end=None, series=None):
+    """The run in outdir, its means and rates over strain [start, end] (end: the run's).
+    `series`: the run's series if the caller has read it already (several windows)."""
+    s = series if series is not None else read_series(os.path.join(outdir, "series.dat"))
     m = steady(s, start, end)
     res = {"series": s, "start": start, "steady_rows": int(m.sum()),
            "strain_end": float(s["strain_now"][-1])}

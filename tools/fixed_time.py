@@ -26,15 +26,18 @@ I near 0.1 (figures 3 and 4), forces.png (dry-wet forces against I, figure 6).
 """
 import argparse
 import csv
+import glob
 import json
 import math
 import os
+import re
 import sys
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import agg_analysis  # noqa: E402
+import join_parts  # noqa: E402
 import observations  # noqa: E402
 import scaling  # noqa: E402
 import sweep  # noqa: E402
@@ -71,13 +74,11 @@ def runs(d):
         base = {"name": name, "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
                 "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0")),
                 "duration": float(v.get("duration", "0"))}
-        series = None
+        series = agg_analysis.read_series(os.path.join(pdir, "series.dat"))
         for proto, start, end in PROTOCOLS:
             if end == "half":
-                if series is None:
-                    series = agg_analysis.read_series(os.path.join(pdir, "series.dat"))
                 end = half_eroded(series, start)
-            r = agg_analysis.analyse(pdir, start=start, end=end)
+            r = agg_analysis.analyse(pdir, start=start, end=end, series=series)
             s = r["series"]
             # the largest rise of M_e between two analyses: a lump leaving at once
             dme = float(np.max(np.diff(s["Me"]))) if len(s["Me"]) > 1 else 0.0
@@ -99,10 +100,8 @@ def cost(d):
     """Run time of each finished point from its log: wall seconds of the run, the CPU use
     LAMMPS reports (below 100 % when the core was shared), core seconds = wall x use,
     steps and atoms.  [(name, dict)]"""
-    import re
     pat = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
     use = re.compile(r"([0-9.]+)% CPU use with (\d+) MPI tasks")
-    import glob
     out = []
     for name, v in finished(d):
         # a point stopped and continued has a log per part (log.lammps, log.<step>.lammps)
@@ -111,7 +110,7 @@ def cost(d):
             continue    # logs are not kept in git: a clone has the results, not the costs
         wall = steps = core = 0.0
         atoms = procs = None
-        uses = []
+        parts = 0
         for log in logs:
             with open(log, errors="replace") as f:
                 lines = f.readlines()
@@ -130,12 +129,12 @@ def cost(d):
             wall += w
             steps += n
             core += w * procs * (min(cpu, 1.0) if cpu else 1.0)
-            uses.append(cpu if cpu is not None else float("nan"))
+            parts += 1
         if not steps:
             continue
         out.append((name, {"wall": wall, "procs": procs, "steps": int(steps), "atoms": atoms,
                            "cpu_use": core / (wall * procs) if wall else float("nan"),
-                           "core_s": core, "parts": len(uses),
+                           "core_s": core, "parts": parts,
                            "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
                            "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0"))}))
     return out
@@ -249,6 +248,14 @@ def plot_raw(points, outdir, proto):
     plt.close(fig)
 
 
+def soft_whole(rows):
+    """The whole-run rows of the first realisation at the sweep's own (softest) k_n: the
+    runs the figures of single runs draw."""
+    w = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0]
+    soft = min((r["kn"] for r in w), default=None)
+    return [r for r in w if r["kn"] == soft]
+
+
 def plot_M_and_forces(d, rows, points, outdir):
     """The study's figures 3, 4 and 6 (SPEC 7): M_g and M_b against strain for every xi at
     the lowest I, M_e against strain for every xi at the I nearest 0.1, and the dry-wet
@@ -256,7 +263,7 @@ def plot_M_and_forces(d, rows, points, outdir):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    whole = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0]
+    whole = soft_whole(rows)
     if not whole:
         return
     targets = sorted({r["I_target"] for r in whole})
@@ -266,10 +273,12 @@ def plot_M_and_forces(d, rows, points, outdir):
         sel = sorted((r for r in whole if r["I_target"] == it), key=lambda r: r["xi"])
         fig, axes = plt.subplots(1, len(modes), figsize=(5.5 * len(modes), 4), squeeze=False)
         colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(sel), 1)))
+        any_half = False
         for c, r in zip(colours, sel):
             s = agg_analysis.read_series(os.path.join(d, r["name"], "series.dat"))
             g = s["strain_now"]
             half = half_eroded(s)
+            any_half |= half is not None
             for ax, m in zip(axes[0], modes):
                 ax.plot(g, s[f"M{m}"], color=c, lw=1.2, label=xi_label(r["xi"]))
                 # the linear fits of the whole run (dashed) and, if the agglomerate was
@@ -281,8 +290,7 @@ def plot_M_and_forces(d, rows, points, outdir):
                         ax.plot(g[w][[0, -1]], b + k * g[w][[0, -1]], ls, color=c, lw=0.9)
         for ax, m in zip(axes[0], modes):
             ax.plot([], [], "k--", lw=0.9, label="fit, whole run")
-            if any(half_eroded(agg_analysis.read_series(os.path.join(d, r["name"], "series.dat")))
-                   for r in sel):
+            if any_half:
                 ax.plot([], [], "k:", lw=0.9, label="fit before half eroded")
             ax.set_xlabel("shear strain")
             ax.set_ylabel(f"$M_{m}$")
@@ -391,21 +399,15 @@ def plot_study_combination(points, outdir, proto):
 
 def read_dump(path):
     """Frames of a LAMMPS 'dump custom' text file: [(step, box (3x2), {column: array})]."""
-    frames = []
     with open(path) as f:
-        lines = f.read().split("\n")
-    k = 0
-    while k < len(lines) - 1:
-        if not lines[k].startswith("ITEM: TIMESTEP"):
-            k += 1
-            continue
-        step = int(lines[k + 1])
-        n = int(lines[k + 3])
-        box = np.array([[float(x) for x in lines[k + 5 + j].split()[:2]] for j in range(3)])
-        cols = lines[k + 8].split()[2:]
-        data = np.array([[float(x) for x in l.split()] for l in lines[k + 9:k + 9 + n]])
+        _, recs = join_parts.dump_records(f.read().splitlines())
+    frames = []
+    for step, lines in recs:
+        n = int(lines[3])
+        box = np.array([[float(x) for x in lines[5 + j].split()[:2]] for j in range(3)])
+        cols = lines[8].split()[2:]
+        data = np.array([[float(x) for x in l.split()] for l in lines[9:9 + n]])
         frames.append((step, box, {c: data[:, j] for j, c in enumerate(cols)}))
-        k += 9 + n
     return frames
 
 
@@ -415,12 +417,9 @@ def plot_profiles(d, rows, outdir):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    whole = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0
-             and os.path.isfile(os.path.join(d, r["name"], "profile.dat"))]
+    whole = [r for r in soft_whole(rows) if os.path.isfile(os.path.join(d, r["name"], "profile.dat"))]
     if not whole:
         return
-    soft = min(r["kn"] for r in whole)
-    whole = [r for r in whole if r["kn"] == soft]
     lowest = min(r["I_target"] for r in whole)
     xi5 = min({r["gamma_s"] for r in whole}, key=lambda g: abs(math.log(
         [r["xi"] for r in whole if r["gamma_s"] == g][0] / 5)))
@@ -454,11 +453,9 @@ def pick_states(rows):
     soft grid: intact (least eroded at the lowest I and largest xi), elongated and eroded
     (the largest M_g with M_e below 0.5), eroded and broken (the largest M_b with M_e
     above 0.5, not dispersed), dispersed at once (if any run was)."""
-    w = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0]
+    w = soft_whole(rows)
     if not w:
         return []
-    soft = min(r["kn"] for r in w)
-    w = [r for r in w if r["kn"] == soft]
     out = []
     low = min(r["I_target"] for r in w)
     intact = max((r for r in w if r["I_target"] == low), key=lambda r: r["xi"])

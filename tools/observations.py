@@ -59,7 +59,7 @@ def _about(value, err, target):
     return abs(value - target) <= tol
 
 
-def _pairs(points, key, along):
+def _pairs(points, along):
     """Neighbouring pairs (p, q) along I (q has the next larger I, same xi) or along xi."""
     xis, Is, at = _grid(points)
     out = []
@@ -79,7 +79,7 @@ def trend_fraction(points, key, along, sign):
     going to larger I (along="I") or larger xi; pairs where both values are <= 0 (no
     erosion at either) say nothing and are skipped.  (fraction, pairs counted)."""
     good = n = 0
-    for p, q in _pairs(points, key, along):
+    for p, q in _pairs(points, along):
         a, b = p[key], q[key]
         if a <= 0 and b <= 0:
             continue

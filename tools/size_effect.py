@@ -32,8 +32,9 @@ WINDOWS = (("whole", 0.0), ("from 0.5", 0.5))
 
 def measure(pdir):
     out = {}
+    series = agg_analysis.read_series(os.path.join(pdir, "series.dat"))
     for name, start in WINDOWS:
-        r = agg_analysis.analyse(pdir, start=start)
+        r = agg_analysis.analyse(pdir, start=start, series=series)
         s = r["series"]
         out[name] = {m: (float(r[f"K_{m}_ti"].slope), float(r[f"K_{m}_ti"].slope_err)) for m in MODES}
         out["I"], out["xi"], out["strain"] = r["I"], r["xi"], r["strain_end"]
