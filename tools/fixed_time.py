@@ -15,11 +15,12 @@ marked, kept out of the fits and shown in the phase diagram.  Realisations of on
 (-var perturb k) give the scatter of a single run's rate: its pooled relative standard
 deviation, per mode and protocol, is added in quadrature to each run's own standard
 error, and the fits use the mean over the realisations of a point.  Runs with -var kn
-other than the sweep's are the stiffness checks: compared with the soft run of the same
-(I, xi), not fitted.
+other than the sweep's are the stiffness checks, not fitted: each is compared with the soft
+run of the same (I, xi) over the same time (the check's duration: a check may be shorter
+than the sweep's runs, and the soft run is then cut at that time), in every protocol.
 
 Writes RESDIR (default DIR/results): runs.csv, fits.json, fits.md (both protocols, with
-errors), checks.md (stiffness), and figures: rates_raw.png (K against I, the study's
+errors), checks.md and checks.json (stiffness: ratios with errors), and figures: rates_raw.png (K against I, the study's
 figure 5), for each protocol its collapse, master curves and phase diagram (scaling.py;
 figures 7 and 8), M_g and M_b against strain at the lowest I and M_e against strain at
 I near 0.1 (figures 3 and 4), forces.png (dry-wet forces against I, figure 6).
@@ -67,33 +68,104 @@ def finished(d):
     return out
 
 
+def fit_windows(pdir, base, series):
+    """One row per protocol for the run in pdir whose series is given: its rates and means
+    over each protocol's window."""
+    rows = []
+    for proto, start, end in PROTOCOLS:
+        if end == "half":
+            end = half_eroded(series, start)
+        r = agg_analysis.analyse(pdir, start=start, end=end, series=series)
+        s = r["series"]
+        # the largest rise of M_e between two analyses: a lump leaving at once
+        dme = float(np.max(np.diff(s["Me"]))) if len(s["Me"]) > 1 else 0.0
+        row = dict(base, protocol=proto, I=r["I"], xi=r["xi"], strain=r["strain_end"],
+                   fit_end=end if end is not None else r["strain_end"],
+                   steady_from=r["start"], dispersed=sweep.dispersed(s), Fn=r["Fn"],
+                   Ft=r["Ft"], gdot=r["gdot"], dMe_max=dme,
+                   r2_g=float(r["K_g"].r2), r2_b=float(r["K_b"].r2))
+        for m in MODES:
+            f, fr = r[f"K_{m}_ti"], r[f"K_{m}"]
+            row[f"K{m}_ti"], row[f"K{m}_ti_serr"] = float(f.slope), float(f.slope_err)
+            row[f"K{m}"] = float(fr.slope)
+            row[f"M{m}_end"] = float(s[f"M{m}"][-1])
+        rows.append(row)
+    return rows
+
+
+def run_base(name, v):
+    return {"name": name, "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
+            "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0")),
+            "duration": float(v.get("duration", "0")), "dt": float(v.get("dt", "7e-7"))}
+
+
 def runs(d):
     rows = []
     for name, v in finished(d):
         pdir = os.path.join(d, name)
-        base = {"name": name, "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
-                "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0")),
-                "duration": float(v.get("duration", "0"))}
         series = agg_analysis.read_series(os.path.join(pdir, "series.dat"))
-        for proto, start, end in PROTOCOLS:
-            if end == "half":
-                end = half_eroded(series, start)
-            r = agg_analysis.analyse(pdir, start=start, end=end, series=series)
-            s = r["series"]
-            # the largest rise of M_e between two analyses: a lump leaving at once
-            dme = float(np.max(np.diff(s["Me"]))) if len(s["Me"]) > 1 else 0.0
-            row = dict(base, protocol=proto, I=r["I"], xi=r["xi"], strain=r["strain_end"],
-                       fit_end=end if end is not None else r["strain_end"],
-                       steady_from=r["start"], dispersed=sweep.dispersed(s), Fn=r["Fn"],
-                       Ft=r["Ft"], gdot=r["gdot"], dMe_max=dme,
-                       r2_g=float(r["K_g"].r2), r2_b=float(r["K_b"].r2))
-            for m in MODES:
-                f, fr = r[f"K_{m}_ti"], r[f"K_{m}"]
-                row[f"K{m}_ti"], row[f"K{m}_ti_serr"] = float(f.slope), float(f.slope_err)
-                row[f"K{m}"] = float(fr.slope)
-                row[f"M{m}_end"] = float(s[f"M{m}"][-1])
-            rows.append(row)
+        rows += fit_windows(pdir, run_base(name, v), series)
     return rows
+
+
+def truncated(series, dt, t_end):
+    """The rows of a series up to time t_end (s), time = step x dt."""
+    m = series["TimeStep"] * dt <= t_end * (1 + 1e-9)
+    return {k: v[m] for k, v in series.items()}
+
+
+def stiffness_checks(d, rows, soft, scatter):
+    """Each run at another k_n against the first realisation at the sweep's k_n of the same
+    (I, xi), both fitted over the same time (the check's duration, which may be shorter than
+    the soft run's: its series is cut there) in every protocol.  The ratio's error combines
+    both slopes' standard errors and, when measured, the realisation scatter of one run
+    (scatter[protocol][mode], relative) for each of the two runs."""
+    vars_ = dict(finished(d))
+    lines = ["| point | k_n | protocol | window (s) | mode | K t_i, this k_n | K t_i, k_n = %g | ratio |"
+             " ratio − 1 in errors | I, this / soft | ⟨f_n⟩, this / soft |" % soft,
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    out = []
+    for r in rows:
+        if r["kn"] == soft or r["protocol"] != PROTOCOLS[0][0]:
+            continue
+        ref = [q for q in rows if q["kn"] == soft and q["perturb"] == 0
+               and q["protocol"] == r["protocol"] and key(q)[:2] == key(r)[:2]]
+        if not ref:
+            lines.append(f"| {r['name']} | {r['kn']:g} | – | – | – | – | not run | – | – | – | – |")
+            continue
+        q = ref[0]
+        series = agg_analysis.read_series(os.path.join(d, q["name"], "series.dat"))
+        T = r["duration"] if r["duration"] > 0 else float("inf")
+        cut = truncated(series, q["dt"], T)
+        mine = {x["protocol"]: x for x in rows if x["name"] == r["name"]}
+        theirs = {x["protocol"]: x for x in fit_windows(os.path.join(d, q["name"]),
+                                                         run_base(q["name"], vars_[q["name"]]), cut)}
+        for proto, _, _ in PROTOCOLS:
+            a, b = mine[proto], theirs[proto]
+            for m in MODES:
+                ya, yb = a[f"K{m}_ti"], b[f"K{m}_ti"]
+                if not (ya > 0 and yb > 0):
+                    ratio = err = float("nan")
+                else:
+                    rs = scatter.get(proto, {}).get(m, float("nan"))
+                    rs = rs if np.isfinite(rs) else 0.0
+                    ra = math.hypot(a[f"K{m}_ti_serr"] / ya, rs)
+                    rb = math.hypot(b[f"K{m}_ti_serr"] / yb, rs)
+                    ratio = ya / yb
+                    err = ratio * math.hypot(ra, rb)
+                out.append({"name": r["name"], "soft": q["name"], "protocol": proto, "mode": m,
+                            "kn": r["kn"], "window": min(T, float(cut["TimeStep"][-1]) * q["dt"]),
+                            "K": ya, "K_err": a[f"K{m}_ti_serr"], "K_soft": yb,
+                            "K_soft_err": b[f"K{m}_ti_serr"], "ratio": ratio, "ratio_err": err,
+                            "I_ratio": a["I"] / b["I"], "Fn_ratio": a["Fn"] / b["Fn"]})
+                o = out[-1]
+                dev = (ratio - 1) / err if err > 0 else float("nan")
+                lines.append(
+                    f"| {r['name']} (I = {a['I']:.3g}, ξ = {a['xi']:.2g}) against {q['name']} | {r['kn']:g} | "
+                    f"{proto} | {o['window']:.3g} | {m} | {ya:.3g} ± {o['K_err']:.2g} | "
+                    f"{yb:.3g} ± {o['K_soft_err']:.2g} | {ratio:.3g} ± {err:.2g} | {dev:+.1f} | "
+                    f"{o['I_ratio']:.3f} | {o['Fn_ratio']:.3f} |")
+    return out, "\n".join(lines) + "\n"
 
 
 def cost(d):
@@ -591,18 +663,11 @@ def main(argv=None):
     with open(os.path.join(res, "observations.md"), "w") as f:
         f.write(observations.table(obs))
     # stiffness checks: runs at another k_n against the soft run of the same point
-    chk = ["| point | k_n | protocol | K_g t_i | K_b t_i | K_e t_i | soft run (k_n = %g) |" % soft,
-           "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        if r["kn"] == soft:
-            continue
-        ref = [q for q in rows if q["kn"] == soft and q["perturb"] == 0 and q["protocol"] == r["protocol"]
-               and key(q)[:2] == key(r)[:2]]
-        refs = ", ".join(f"{q['K' + m + '_ti']:.3g}" for q in ref[:1] for m in MODES) or "not run"
-        chk.append(f"| {r['name']} (I = {r['I']:.3g}, ξ = {r['xi']:.2g}) | {r['kn']:g} | {r['protocol']} | "
-                   + " | ".join(f"{r['K' + m + '_ti']:.3g}" for m in MODES) + f" | {refs} |")
+    checks, text = stiffness_checks(a.dir, rows, soft, {p: per[p][1] for p in names})
     with open(os.path.join(res, "checks.md"), "w") as f:
-        f.write("\n".join(chk) + "\n")
+        f.write(text)
+    with open(os.path.join(res, "checks.json"), "w") as f:
+        json.dump(checks, f, indent=1)
     plot_M_and_forces(a.dir, rows, per["whole"][0], res)
     plot_profiles(a.dir, rows, res)
     plot_snapshots(a.dir, rows, res)

@@ -209,6 +209,7 @@ class FixedTimeAnalysis(unittest.TestCase):
     every table and figure must be written (without logs, as in a clone)."""
 
     FACTORS = (1.0, 1.2, 0.8, 1.1)
+    STIFF = 1.3          # the check's M curves: the soft run's first second, scaled
 
     def test_realisations_and_checks(self):
         import gzip
@@ -229,11 +230,15 @@ class FixedTimeAnalysis(unittest.TestCase):
         self.addCleanup(shutil.rmtree, d)
         base = "-var I_target 0.005 -var gamma_s 0.02673803044 -var duration 3"
         lines = []
-        runs = [(k, 1e5, f) for k, f in enumerate(self.FACTORS)] + [(0, 1e6, 1.3)]
+        runs = [(k, 1e5, f) for k, f in enumerate(self.FACTORS)] + [(0, 1e6, self.STIFF)]
+        step = names.index("TimeStep")
         for n, (k, kn, f) in enumerate(runs, 1):
             name = f"p{n}"
             os.makedirs(os.path.join(d, name))
             x = data.copy()
+            if kn != 1e5:
+                # a check that lasts 1 s of the soft runs' 3 s (same time step here)
+                x = x[x[:, step] * 1.8e-6 <= 1.0]
             x[:, cols] *= f
             with gzip.open(os.path.join(d, name, "series.dat.gz"), "wt") as g:
                 g.write("\n".join(head) + "\n")
@@ -241,7 +246,8 @@ class FixedTimeAnalysis(unittest.TestCase):
             shutil.copy(os.path.join(src, "profile.dat"), os.path.join(d, name))
             with open(os.path.join(d, name, "done"), "w") as g:
                 g.write("1\n")
-            lines.append(f"{name} {base} -var kn {kn:g}" + (f" -var perturb {k}" if k else ""))
+            lines.append(f"{name} {base if kn == 1e5 else base.replace('duration 3', 'duration 1')} "
+                         f"-var kn {kn:g} -var dt 1.8e-6" + (f" -var perturb {k}" if k else ""))
         with open(os.path.join(d, "points.txt"), "w") as g:
             g.write("# test\n" + "\n".join(lines) + "\n")
         res = os.path.join(d, "results")
@@ -269,6 +275,28 @@ class FixedTimeAnalysis(unittest.TestCase):
             chk = g.read()
         self.assertIn("| 1e+06 |", chk)
         self.assertNotIn("not run", chk)
+        # the check against the soft run over the same first second: the ratio is the
+        # scale factor in every protocol and mode (over the soft run's 3 s it would not be,
+        # since M is not linear in time), within the scatter and both slopes' errors
+        with open(os.path.join(res, "checks.json")) as g:
+            checks = json.load(g)
+        self.assertEqual(len(checks), len(fixed_time.PROTOCOLS) * 3)
+        compared = 0
+        for c in checks:
+            self.assertEqual((c["name"], c["soft"]), ("p5", "p1"))
+            self.assertAlmostEqual(c["window"], 1.0, delta=1.8e-6 * 1000)
+            if c["K_soft"] <= 0:          # nothing eroded in the first second: no ratio
+                self.assertTrue(math.isnan(c["ratio"]), c)
+                continue
+            compared += 1
+            self.assertAlmostEqual(c["ratio"], self.STIFF, places=6, msg=c)
+            want = self.STIFF * math.hypot(math.hypot(c["K_err"] / c["K"], rel),
+                                           math.hypot(c["K_soft_err"] / c["K_soft"], rel))
+            self.assertAlmostEqual(c["ratio_err"], want, places=9)
+            self.assertAlmostEqual(c["Fn_ratio"], 1.0, places=9)
+        self.assertGreaterEqual(compared, 2 * len(fixed_time.PROTOCOLS))
+        whole = [r for r in rows if r["name"] == "p1" and r["protocol"] == "whole"][0]
+        self.assertGreater(abs(checks[1]["K"] / whole["Kb_ti"] - self.STIFF), 0.01)
         for f in ("runs.csv", "fits.md", "observations.md", "rates_raw.png", "forces.png",
                   "profiles.png", "M_gb_lowest_I.png"):
             self.assertTrue(os.path.isfile(os.path.join(res, f)), f)
