@@ -173,6 +173,7 @@ def cost(d):
     LAMMPS reports (below 100 % when the core was shared), core seconds = wall x use,
     steps and atoms.  [(name, dict)]"""
     pat = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+    planned = re.compile(r"^STAGE shear: .* (\d+) steps for strain")
     use = re.compile(r"([0-9.]+)% CPU use with (\d+) MPI tasks")
     out = []
     for name, v in finished(d):
@@ -183,11 +184,15 @@ def cost(d):
         wall = steps = core = 0.0
         atoms = procs = None
         parts = 0
+        nsteps = 0
         for log in logs:
             with open(log, errors="replace") as f:
                 lines = f.readlines()
             part = None
             for k, line in enumerate(lines):
+                pl = planned.search(line)
+                if pl:
+                    nsteps = max(nsteps, int(pl.group(1)))
                 m = pat.search(line)
                 if m and int(m.group(3)) > 0:
                     part = [float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4)), None]
@@ -204,7 +209,16 @@ def cost(d):
             parts += 1
         if not steps:
             continue
+        # a part killed at a session's end has no timing line, and the part continued from
+        # its checkpoint reran some of its steps: the point's cost is the timed parts' rate
+        # times its planned steps (marked "estimated")
+        estimated = bool(nsteps) and steps < nsteps
+        if estimated:
+            wall *= nsteps / steps
+            core *= nsteps / steps
+            steps = nsteps
         out.append((name, {"wall": wall, "procs": procs, "steps": int(steps), "atoms": atoms,
+                           "estimated": estimated,
                            "cpu_use": core / (wall * procs) if wall else float("nan"),
                            "core_s": core, "parts": parts,
                            "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
@@ -222,8 +236,12 @@ def cost_table(costs, soft):
         g = "stiffness checks" if c["kn"] != soft else ("realisations" if c["perturb"] else "grid")
         groups[g].append(c)
         lines.append(f"| {name} | {c['I_target']:g} | {c['gamma_s']:.3g} | {c['kn']:g} | {c['steps']} | "
-                     f"{c['wall']:.0f} | {c['cpu_use']:.0%} | {c['core_s']:.0f} | "
+                     f"{c['wall']:.0f}{' (est.)' if c.get('estimated') else ''} | {c['cpu_use']:.0%} | "
+                     f"{c['core_s']:.0f}{' (est.)' if c.get('estimated') else ''} | "
                      f"{1e6 * c['core_s'] / (c['steps'] * c['atoms']):.3f} |")
+    if any(c.get("estimated") for _, c in costs):
+        lines += ["", "(est.): a part of the point was killed before LAMMPS printed its timing; "
+                  "its cost is the timed parts' cost per step times the planned steps."]
     lines += ["", "| part | points | wall, sum (h) | core hours | core s per point (median) |",
               "|---|---|---|---|---|"]
     for g, cs in groups.items():

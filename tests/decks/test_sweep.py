@@ -303,6 +303,47 @@ class FixedTimeAnalysis(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(res, "runtime.md")))     # no logs
 
 
+class RunTime(unittest.TestCase):
+    """fixed_time.cost on synthetic logs: a point run at once is its timing line (core
+    seconds = wall x CPU use); a point whose first part was killed without a timing line
+    and whose continuation ran 40 % of the planned steps is the continuation's cost per
+    step times the planned steps, marked estimated."""
+
+    def write_log(self, path, planned, loop=None):
+        with open(path, "w") as f:
+            f.write("Loop time of 1e-06 on 1 procs for 0 steps with 100 atoms\n")
+            f.write(f"STAGE shear: v = 0.01 m/s, {planned} steps for strain 2.9\n")
+            if loop:
+                wall, n = loop
+                f.write(f"Loop time of {wall} on 1 procs for {n} steps with 100 atoms\n\n")
+                f.write("80.0% CPU use with 1 MPI tasks x 1 OpenMP threads\n")
+
+    def test_timed_and_estimated(self):
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import fixed_time
+        d = tempfile.mkdtemp(prefix="captest-cost-")
+        self.addCleanup(shutil.rmtree, d)
+        for name in ("p1", "p2"):
+            os.makedirs(os.path.join(d, name))
+            with open(os.path.join(d, name, "done"), "w") as f:
+                f.write("1\n")
+        self.write_log(os.path.join(d, "p1", "log.lammps"), 1000, (10.0, 1000))
+        self.write_log(os.path.join(d, "p2", "log.lammps"), 1000)             # killed
+        self.write_log(os.path.join(d, "p2", "log.600.lammps"), 1000, (4.0, 400))
+        with open(os.path.join(d, "points.txt"), "w") as f:
+            f.write("p1 -var I_target 0.005 -var gamma_s 0.1\np2 -var I_target 0.02 -var gamma_s 0.1\n")
+        c = dict(fixed_time.cost(d))
+        self.assertFalse(c["p1"]["estimated"])
+        self.assertAlmostEqual(c["p1"]["wall"], 10.0)
+        self.assertAlmostEqual(c["p1"]["core_s"], 8.0)
+        self.assertEqual(c["p1"]["steps"], 1000)
+        self.assertTrue(c["p2"]["estimated"])
+        self.assertAlmostEqual(c["p2"]["wall"], 10.0)
+        self.assertAlmostEqual(c["p2"]["core_s"], 8.0)
+        self.assertEqual(c["p2"]["steps"], 1000)
+        self.assertIn("(est.)", fixed_time.cost_table(list(c.items()), 1e6))
+
+
 class SizeEffect(unittest.TestCase):
     """size_effect.py on two committed runs of the fixed-time sweep: each ratio must be the
     ratio of the two runs' own K t_i (as fitted by agg_analysis), with the propagated
