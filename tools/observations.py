@@ -240,16 +240,19 @@ def observations(points, fits):
             "yes" if all(ok) else ("partly" if any(ok) else "no"))
     a, ae = fits.get("alpha_e", math.nan), fits.get("alpha_e_err", math.nan)
     n, ne = fits.get("n_e", math.nan), fits.get("n_e_err", math.nan)
-    I0 = fits.get("I0", math.nan)
+    I0, I0e = fits.get("I0", math.nan), fits.get("I0_err", math.nan)
     if not np.isfinite(a) or not (ae <= MAX_ERR):
         add("K_e t_i collapses on I^(1/4)/ξ, truncated at a threshold (borderline ξ ∝ I^(1/4))",
-            "α_e about 1/4 (β = −1); a threshold X0 > 0; n_e > 0",
+            "α_e about 1/4 (β = −1); a threshold I0 > 0 and n_e > 0, each by two errors",
             f"α_e = {a:.2f} ± {ae:.2g}: undetermined" if np.isfinite(a) else "no fit", "not testable")
     else:
-        ok = [_about(a, ae, 0.25), np.isfinite(I0) and I0 > 0, np.isfinite(n) and n > 0]
+        # both by two errors, as the signs of n_g and n_b: a threshold or an exponent
+        # consistent with zero is not found
+        ok = [_about(a, ae, 0.25), np.isfinite(I0) and I0 - 2 * (I0e if np.isfinite(I0e) else 0) > 0,
+              np.isfinite(n) and n - 2 * (ne if np.isfinite(ne) else 0) > 0]
         add("K_e t_i collapses on I^(1/4)/ξ, truncated at a threshold (borderline ξ ∝ I^(1/4))",
-            "α_e about 1/4 (β = −1); a threshold X0 > 0; n_e > 0",
-            f"α_e = {a:.2f} ± {ae:.2g}, I0 = {I0:.2g}, n_e = {n:.2f} ± {ne:.2g}",
+            "α_e about 1/4 (β = −1); a threshold I0 > 0 and n_e > 0, each by two errors",
+            f"α_e = {a:.2f} ± {ae:.2g}, I0 = {I0:.2g} ± {I0e:.2g}, n_e = {n:.2f} ± {ne:.2g}",
             "yes" if all(ok) else ("partly" if any(ok) else "no"))
     return rows
 

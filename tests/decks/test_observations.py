@@ -98,6 +98,18 @@ class Observations(unittest.TestCase):
         rows = {r["observation"]: r for r in ob.observations(pts, fits)}
         self.assertEqual(find(rows, "K_e t_i")["verdict"], "not testable")
 
+    def test_exponent_or_threshold_within_errors_of_zero(self):
+        # the study-like fit passes; an erosion exponent, or a threshold, that is not
+        # positive by two errors must not
+        pts = synthetic()
+        fits, _ = scaling.analyse(pts, nboot=5)
+        self.assertEqual(find({r["observation"]: r for r in ob.observations(pts, fits)},
+                              "K_e t_i")["verdict"], "yes")
+        for change in ({"n_e": 0.05, "n_e_err": 0.23}, {"I0": 1e-3, "I0_err": 6e-3}):
+            r = find({r["observation"]: r for r in ob.observations(pts, dict(fits, **change))},
+                     "K_e t_i")
+            self.assertEqual(r["verdict"], "partly", (change, r))
+
     def test_thresholds(self):
         th = dict(ob.erosion_thresholds(synthetic()))
         # eroding iff I^(1/4)/xi > X0: I_c = (X0 xi)^4 where it falls inside the grid
