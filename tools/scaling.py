@@ -420,24 +420,26 @@ def plot_all(rows, fits, extra, outdir):
     fig.savefig(f"{outdir}/collapse.png", dpi=120)
     plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
     ke = np.array([r["Ke_ti"] for r in rows])
     kee = np.array([r["Ke_ti_err"] for r in rows])
     er = (ke > 2 * np.abs(kee)) & (ke > 0) & ~disp
     ax.plot(I[er], xi[er], "o", color="tab:red", label="erosion")
     ax.plot(I[~er & ~disp], xi[~er & ~disp], "s", mfc="none", color="tab:blue", label="no erosion")
-    if disp.any():
-        ax.plot(I[disp], xi[disp], "x", color="k", label="dispersed at once")
+    # the legend names the dispersed class even when no run is in it
+    ax.plot(I[disp], xi[disp], "x", color="k",
+            label="dispersed at once" + ("" if disp.any() else " (none)"))
     Is = np.geomspace(I.min() / 2, I.max() * 2, 100)
     if fits.get("I0", 0) > 0:
         ax.plot(Is, (Is / fits["I0"]) ** fits["alpha_e"], "k--",
-                label=f"ξ = (I/I0)^{fits['alpha_e']:.2f}")
+                label=f"borderline ξ = (I / {fits['I0']:.1g})^{fits['alpha_e']:.2f}")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylim(xi.min() / 1.5, xi.max() * 1.5)
     ax.set_xlabel("inertial number I")
     ax.set_ylabel("cohesion index ξ")
-    ax.legend(fontsize=7)
+    # outside the axes: inside, it hides the runs in a corner of the grid
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
     ax.set_title("erosion phase diagram")
     tidy_log_axes(ax)
     fig.tight_layout()
