@@ -12,9 +12,10 @@ three times:
   curves that saturate, and a slope over the whole run then measures T, not the rate.
 Runs that dispersed at once (more than half of the members lost before strain 1) are
 marked, kept out of the fits and shown in the phase diagram.  Realisations of one point
-(-var perturb k) give the scatter of a single run's rate: its pooled relative standard
-deviation, per mode and protocol, is added in quadrature to each run's own standard
-error, and the fits use the mean over the realisations of a point.  Runs with -var kn
+(-var perturb k) give the scatter of a single run's rate, per mode and protocol, as an
+absolute floor and a relative part fitted to the variances of the points that have them
+(scatter_model); it is added in quadrature to each run's own standard error, and the fits
+use the mean over the realisations of a point.  Runs with -var kn
 other than the sweep's are the stiffness checks, not fitted: each is compared with the soft
 run of the same (I, xi) over the same time (the check's duration: a check may be shorter
 than the sweep's runs, and the soft run is then cut at that time), in every protocol.
@@ -118,8 +119,8 @@ def stiffness_checks(d, rows, soft, scatter):
     """Each run at another k_n against the first realisation at the sweep's k_n of the same
     (I, xi), both fitted over the same time (the check's duration, which may be shorter than
     the soft run's: its series is cut there) in every protocol.  The ratio's error combines
-    both slopes' standard errors and, when measured, the realisation scatter of one run
-    (scatter[protocol][mode], relative) for each of the two runs."""
+    both slopes' standard errors and, when measured, the realisation sd of one run
+    (run_sd of scatter[protocol][mode]) for each of the two runs."""
     vars_ = dict(finished(d))
     lines = ["| point | k_n | protocol | window (s) | mode | K t_i, this k_n | K t_i, k_n = %g | ratio |"
              " ratio − 1 in errors | I, this / soft | ⟨f_n⟩, this / soft |" % soft,
@@ -147,10 +148,9 @@ def stiffness_checks(d, rows, soft, scatter):
                 if not (ya > 0 and yb > 0):
                     ratio = err = float("nan")
                 else:
-                    rs = scatter.get(proto, {}).get(m, float("nan"))
-                    rs = rs if np.isfinite(rs) else 0.0
-                    ra = math.hypot(a[f"K{m}_ti_serr"] / ya, rs)
-                    rb = math.hypot(b[f"K{m}_ti_serr"] / yb, rs)
+                    model = scatter.get(proto, {}).get(m, (float("nan"), float("nan")))
+                    ra = math.hypot(a[f"K{m}_ti_serr"], run_sd(model, ya)) / ya
+                    rb = math.hypot(b[f"K{m}_ti_serr"], run_sd(model, yb)) / yb
                     ratio = ya / yb
                     err = ratio * math.hypot(ra, rb)
                 out.append({"name": r["name"], "soft": q["name"], "protocol": proto, "mode": m,
@@ -256,14 +256,44 @@ def key(r):
     return (round(r["I_target"], 9), round(r["gamma_s"], 12), r["kn"])
 
 
+def scatter_model(groups):
+    """The scatter of one run's rate between realisations, sd(K) = sqrt(a^2 + (r K)^2): an
+    absolute floor a and a relative part r.  A rate near zero (no elongation, a few members
+    eroded) scatters by about as much as a large one, so a relative sd alone would blow up
+    there.  a^2 and r^2 are the least-squares fit of the groups' variances to
+    a^2 + r^2 mean^2 (each clipped at zero, the other refitted); one group gives r only
+    (or a only if its mean is zero).  groups: [(mean, variance)].  (a, r), nan if none."""
+    g = [(m, v) for m, v in groups if np.isfinite(m) and np.isfinite(v)]
+    if not g:
+        return float("nan"), float("nan")
+    m2 = np.array([m * m for m, _ in g])
+    var = np.array([v for _, v in g])
+    if len(g) == 1:
+        return (0.0, float(math.sqrt(var[0] / m2[0]))) if m2[0] > 0 else (float(math.sqrt(var[0])), 0.0)
+    A, R = np.linalg.lstsq(np.column_stack([np.ones_like(m2), m2]), var, rcond=None)[0]
+    if A < 0:
+        A, R = 0.0, float(np.sum(var * m2) / np.sum(m2 * m2)) if np.sum(m2 * m2) > 0 else 0.0
+    if R < 0:
+        A, R = float(np.mean(var)), 0.0
+    return float(math.sqrt(A)), float(math.sqrt(R))
+
+
+def run_sd(model, K):
+    """One run's realisation sd at rate K under scatter_model's (a, r); 0 if unmeasured."""
+    a, r = model
+    if not (np.isfinite(a) and np.isfinite(r)):
+        return 0.0
+    return math.hypot(a, r * K)
+
+
 def realisation_scatter(rows, proto):
-    """Pooled relative sd of a single run's K t_i, per mode, from the points that have
-    several realisations; and the number of such points."""
+    """scatter_model of each mode's K t_i from the points with several realisations (at any
+    k_n): {mode: (a, r)}, and the number of such points."""
     groups = {}
     for r in rows:
         if r["protocol"] == proto:
             groups.setdefault(key(r), []).append(r)
-    rel = {m: [] for m in MODES}
+    stats = {m: [] for m in MODES}
     n = 0
     for g in groups.values():
         if len(g) < 2:
@@ -271,14 +301,14 @@ def realisation_scatter(rows, proto):
         n += 1
         for m in MODES:
             y = np.array([r[f"K{m}_ti"] for r in g])
-            if np.mean(y) > 0:
-                rel[m].append(np.std(y, ddof=1) / np.mean(y))
-    return {m: (float(np.sqrt(np.mean(np.square(v)))) if v else float("nan")) for m, v in rel.items()}, n
+            stats[m].append((float(np.mean(y)), float(np.var(y, ddof=1))))
+    return {m: scatter_model(v) for m, v in stats.items()}, n
 
 
 def point_rows(rows, proto, soft_kn, scatter):
     """One row per (I, xi) point of the sweep's stiffness: the mean over its realisations,
-    with errors = own standard error (+) the realisation scatter of one run / sqrt(n)."""
+    with errors = own standard error (+) the realisation sd of one run (run_sd at the
+    mean) / sqrt(n)."""
     groups = {}
     for r in rows:
         if r["protocol"] == proto and r["kn"] == soft_kn:
@@ -293,8 +323,7 @@ def point_rows(rows, proto, soft_kn, scatter):
             y = np.array([r[f"K{m}_ti"] for r in g])
             se = np.array([r[f"K{m}_ti_serr"] for r in g])
             p[f"K{m}_ti"] = float(np.mean(y))
-            rs = scatter[m] if np.isfinite(scatter[m]) else 0.0
-            p[f"K{m}_ti_err"] = float(math.sqrt(np.mean(se ** 2) + (rs * np.mean(y)) ** 2)
+            p[f"K{m}_ti_err"] = float(math.sqrt(np.mean(se ** 2) + run_sd(scatter[m], np.mean(y)) ** 2)
                                       / math.sqrt(len(g)))
             p[f"K{m}"] = float(np.mean([r[f"K{m}"] for r in g]))
             p[f"M{m}_end"] = float(np.mean([r[f"M{m}_end"] for r in g]))
@@ -644,7 +673,8 @@ def main(argv=None):
         per[proto] = (pts, scatter, ngroups)
         entry = {"points": len(pts), "dispersed": sum(p["dispersed"] for p in pts),
                  "realisation_groups": ngroups,
-                 "scatter_rel": {m: scatter[m] for m in MODES}}
+                 "scatter_abs": {m: scatter[m][0] for m in MODES},
+                 "scatter_rel": {m: scatter[m][1] for m in MODES}}
         sub = os.path.join(res, proto.replace(" ", "_").replace(".", ""))
         os.makedirs(sub, exist_ok=True)
         try:
@@ -674,8 +704,9 @@ def main(argv=None):
               "n_b", "A_b", "alpha_e", "n_e", "A_e", "I0", "scatter_g", "scatter_b", "scatter_e",
               "n_g_study_X", "n_b_study_X", "n_e_study_X"):
         lines.append(f"| {k} | " + " | ".join(str(cell(p, k)) for p in names) + " |")
-    lines.append("| realisation scatter of one run | " + " | ".join(
-        ", ".join(f"{m}: {out[p]['scatter_rel'][m]:.2g}" for m in MODES) for p in names) + " |")
+    lines.append("| realisation sd of one run, √(a² + (r K t_i)²): a, r | " + " | ".join(
+        ", ".join(f"{m}: {out[p]['scatter_abs'][m]:.2g}, {out[p]['scatter_rel'][m]:.2g}" for m in MODES)
+        for p in names) + " |")
     with open(os.path.join(res, "fits.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.join(res, "observations.md"), "w") as f:

@@ -8,8 +8,8 @@ run-sweep.sh); every run is compared with the first one (the paper-size run).  F
 run the rates K t_i are fitted over the whole run (the study's protocol) and from strain
 0.5, each with its standard error; the table also gives the agglomerate's size, its
 initial bonds and the measured I and xi.  The scatter between realisations of the
-reduced scene (fixed_time.py's pooled relative sd, from --scatter FITS.json) can be
-given to judge whether a difference exceeds the noise of one run.
+reduced scene (fixed_time.py's scatter model, from --scatter FITS.json) can be given to
+judge whether a difference exceeds the noise of one run.
 
 Writes R (default DIR/results): size_effect.md and size_effect.png (M against strain for
 every run, both sizes).
@@ -60,7 +60,9 @@ def main(argv=None):
     if a.scatter:
         with open(a.scatter) as f:
             fj = json.load(f)
-        scatter = {w: fj.get(w, {}).get("scatter_rel") for w, _ in WINDOWS}
+        scatter = {w: {m: (fj.get(w, {}).get("scatter_abs", {}).get(m, 0.0),
+                           fj.get(w, {}).get("scatter_rel", {}).get(m, math.nan)) for m in MODES}
+                   for w, _ in WINDOWS}
     lines = ["| run | scene | members | bonds | I | ξ | strain | window | K_g t_i | K_b t_i | K_e t_i |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for n, v, d in data:
@@ -84,8 +86,10 @@ def main(argv=None):
                 q = y / y0
                 err = abs(q) * math.hypot(e / y if y else 0.0, e0 / y0)
                 c = f"{q:.2f} ± {err:.2f}"
-                if scatter and scatter.get(w) and np.isfinite(scatter[w].get(m, math.nan)):
-                    c += f" (± {abs(q) * scatter[w][m]:.2f})"
+                if scatter and scatter.get(w) and np.isfinite(scatter[w][m][1]):
+                    # one reduced run's realisation sd at its rate, as a fraction of the ratio
+                    a, r = scatter[w][m]
+                    c += f" (± {abs(q) * math.hypot(a, r * y) / y if y else math.nan:.2f})"
                 cells.append(c)
             lines.append(f"| {n} | {w} | " + " | ".join(cells) + " |")
     with open(os.path.join(res, "size_effect.md"), "w") as f:

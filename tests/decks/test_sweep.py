@@ -303,6 +303,32 @@ class FixedTimeAnalysis(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(res, "runtime.md")))     # no logs
 
 
+class ScatterModel(unittest.TestCase):
+    """fixed_time.scatter_model: variances made of a known absolute floor and relative part
+    must give both back; purely relative or purely absolute variances must give the other
+    part zero (the clipped fit), and one group its relative sd."""
+
+    def test_recovers_floor_and_relative_part(self):
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import fixed_time
+        means = (0.01, 0.2, 0.5)
+        for a, r in ((0.01, 0.1), (0.0, 0.07), (0.02, 0.0)):
+            groups = [(m, a * a + (r * m) ** 2) for m in means]
+            fa, fr = fixed_time.scatter_model(groups)
+            self.assertAlmostEqual(fa, a, places=9, msg=(a, r))
+            self.assertAlmostEqual(fr, r, places=9, msg=(a, r))
+            self.assertAlmostEqual(fixed_time.run_sd((fa, fr), 0.3), math.hypot(a, r * 0.3), places=9)
+        # a variance that falls with the mean is no relative scatter: the floor only
+        fa, fr = fixed_time.scatter_model([(0.01, 4e-4), (0.5, 1e-4)])
+        self.assertEqual(fr, 0.0)
+        self.assertAlmostEqual(fa, math.sqrt(2.5e-4), places=12)
+        fa, fr = fixed_time.scatter_model([(0.2, 0.02 ** 2)])
+        self.assertEqual(fa, 0.0)
+        self.assertAlmostEqual(fr, 0.1, places=12)
+        self.assertTrue(all(map(math.isnan, fixed_time.scatter_model([]))))
+        self.assertEqual(fixed_time.run_sd((math.nan, math.nan), 0.3), 0.0)
+
+
 class RunTime(unittest.TestCase):
     """fixed_time.cost on synthetic logs: a point run at once is its timing line (core
     seconds = wall x CPU use); a point whose first part was killed without a timing line
