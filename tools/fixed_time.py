@@ -710,7 +710,8 @@ def main(argv=None):
     with open(os.path.join(res, "fits.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.join(res, "observations.md"), "w") as f:
-        f.write(observations.table(obs))
+        f.write("Verdicts:\n\n" + observations.table(obs, measured=False)
+                + "\nCriteria and what was measured:\n\n" + observations.table(obs))
     # stiffness checks: runs at another k_n against the soft run of the same point
     checks, text = stiffness_checks(a.dir, rows, soft, {p: per[p][1] for p in names})
     with open(os.path.join(res, "checks.md"), "w") as f:

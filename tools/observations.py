@@ -257,14 +257,21 @@ def observations(points, fits):
     return rows
 
 
-def table(by_protocol):
+def table(by_protocol, measured=True):
     """Markdown table: one row per observation, one verdict column per protocol (the
-    measured values follow each verdict)."""
+    measured values follow each verdict; measured=False: the verdicts only, without the
+    criteria)."""
     names = list(by_protocol)
     first = by_protocol[names[0]]
-    lines = ["| SPEC 7 observation | criterion | " + " | ".join(names) + " |",
-             "|---|---|" + "---|" * len(names)]
+    if measured:
+        lines = ["| SPEC 7 observation | criterion | " + " | ".join(names) + " |",
+                 "|---|---|" + "---|" * len(names)]
+    else:
+        lines = ["| SPEC 7 observation | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
     for k, r in enumerate(first):
-        cells = [f"**{by_protocol[p][k]['verdict']}**: {by_protocol[p][k]['measured']}" for p in names]
-        lines.append(f"| {r['observation']} | {r['criterion']} | " + " | ".join(cells) + " |")
+        if measured:
+            cells = [f"**{by_protocol[p][k]['verdict']}**: {by_protocol[p][k]['measured']}" for p in names]
+            lines.append(f"| {r['observation']} | {r['criterion']} | " + " | ".join(cells) + " |")
+        else:
+            lines.append(f"| {r['observation']} | " + " | ".join(by_protocol[p][k]["verdict"] for p in names) + " |")
     return "\n".join(lines) + "\n"

@@ -110,6 +110,22 @@ class Observations(unittest.TestCase):
                      "K_e t_i")
             self.assertEqual(r["verdict"], "partly", (change, r))
 
+    def test_tables(self):
+        # one row per observation in both tables, a column per protocol, the verdicts in
+        # the same order; the compact one without criteria or measured values
+        good = ob.observations(synthetic(), scaling.analyse(synthetic(), nboot=5)[0])
+        bad = ob.observations(synthetic(flip=True), scaling.analyse(synthetic(flip=True), nboot=5)[0])
+        by = {"study": good, "flipped": bad}
+        full, short = ob.table(by).splitlines(), ob.table(by, measured=False).splitlines()
+        self.assertEqual(len(full), len(good) + 2)
+        self.assertEqual(len(short), len(good) + 2)
+        for k, (g, b) in enumerate(zip(good, bad)):
+            cells = [c.strip() for c in short[k + 2].strip("|").split("|")]
+            self.assertEqual(cells, [g["observation"], g["verdict"], b["verdict"]])
+            self.assertIn(g["criterion"], full[k + 2])
+            self.assertIn(f"**{b['verdict']}**: {b['measured']}", full[k + 2])
+            self.assertNotIn(g["criterion"], short[k + 2])
+
     def test_thresholds(self):
         th = dict(ob.erosion_thresholds(synthetic()))
         # eroding iff I^(1/4)/xi > X0: I_c = (X0 xi)^4 where it falls inside the grid
