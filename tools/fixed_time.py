@@ -325,6 +325,8 @@ def point_rows(rows, proto, soft_kn, scatter):
             p[f"K{m}_ti"] = float(np.mean(y))
             p[f"K{m}_ti_err"] = float(math.sqrt(np.mean(se ** 2) + run_sd(scatter[m], np.mean(y)) ** 2)
                                       / math.sqrt(len(g)))
+            # the slopes' own error alone: whether the point erodes (scaling.own_err)
+            p[f"K{m}_ti_serr"] = float(math.sqrt(np.mean(se ** 2) / len(g)))
             p[f"K{m}"] = float(np.mean([r[f"K{m}"] for r in g]))
             p[f"M{m}_end"] = float(np.mean([r[f"M{m}_end"] for r in g]))
         p["dMe_max"] = float(max(r["dMe_max"] for r in g))

@@ -20,8 +20,13 @@ is fixed here, before the data are seen, and printed with the verdict:
 Pure numpy; no LAMMPS, no plotting.
 """
 import math
+import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scaling  # noqa: E402  (own_err: a point's own slope error)
 
 MODES = ("g", "b", "e")
 ABOUT = 0.2          # absolute tolerance on an exponent
@@ -34,8 +39,8 @@ MAX_ERR = 0.5        # an exponent known worse than this is undetermined: "not t
 
 def eroding(p):
     """A point erodes when its normalised erosion rate is positive and more than twice its
-    error (the criterion scaling.py uses for the threshold fit)."""
-    return p["Ke_ti"] > 0 and p["Ke_ti"] > 2 * abs(p["Ke_ti_err"])
+    own slope's error (the criterion scaling.py uses for the threshold fit)."""
+    return p["Ke_ti"] > 0 and p["Ke_ti"] > 2 * abs(scaling.own_err(p, "e"))
 
 
 def _grid(points):
@@ -165,7 +170,8 @@ def observations(points, fits):
     add("M_g and M_b grow nearly linearly with strain", f"median R² of the linear fits ≥ {LINEAR_R2:g}",
         f"median R²: M_g {r2g:.2f}, M_b {r2b:.2f}", "yes" if all(ok) else ("partly" if any(ok) else "no"))
     er = [q for q in live if eroding(q)]
-    rel = float(np.median([q["Ke_ti_err"] / q["Ke_ti"] for q in er])) if er else None
+    # how well one run's steps define its mean rate: the slope's own error
+    rel = float(np.median([scaling.own_err(q, "e") / q["Ke_ti"] for q in er])) if er else None
     add("M_e grows in steps with a well-defined mean rate",
         f"median relative error of K_e < {RATE_REL:g} over eroding runs",
         f"{rel:.2f} over {len(er)} eroding runs" if rel is not None else "no eroding run",

@@ -224,9 +224,17 @@ def fit_truncated_power_law(X, y, yerr, eroding):
 
 
 # ---- the whole analysis -----------------------------------------------------------------
+def own_err(r, m):
+    """The standard error of a point's own slope, K{m}_ti_serr, where it is given apart from
+    K{m}_ti_err (which may add the scatter between realisations: fixed_time.py); whether a
+    point erodes is a fact of its own runs, not of the noise of other points' realisations."""
+    return r.get(f"K{m}_ti_serr", r[f"K{m}_ti_err"])
+
+
 def analyse(rows, nboot=100, erosion_floor=None):
-    """rows: list of dicts with I, xi, Kg_ti, Kg_ti_err, Kb_ti, ..., Ke_ti_err and
-    optionally dispersed (bool).  Returns the fits dictionary (fits.json content)."""
+    """rows: list of dicts with I, xi, Kg_ti, Kg_ti_err, Kb_ti, ..., Ke_ti_err (the errors
+    that weigh the fits), optionally Ke_ti_serr (own_err) and dispersed (bool).  Returns
+    the fits dictionary (fits.json content)."""
     use = [r for r in rows if not r.get("dispersed", False)]
     I = np.array([r["I"] for r in use])
     xi = np.array([r["xi"] for r in use])
@@ -282,7 +290,8 @@ def _analyse_mode(m, use, I, xi, fits, extra, nboot, erosion_floor):
     e = np.array([r[f"K{m}_ti_err"] for r in use])
     if m == "e":
         floor = erosion_floor if erosion_floor is not None else 0.0
-        eroding = (y > floor) & (y > 2 * np.abs(e))
+        own = np.array([own_err(r, m) for r in use])
+        eroding = (y > floor) & (y > 2 * np.abs(own))
         yc = np.where(eroding, y, 0.0)
     else:
         yc = y
@@ -422,7 +431,7 @@ def plot_all(rows, fits, extra, outdir):
 
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     ke = np.array([r["Ke_ti"] for r in rows])
-    kee = np.array([r["Ke_ti_err"] for r in rows])
+    kee = np.array([own_err(r, "e") for r in rows])
     er = (ke > 2 * np.abs(kee)) & (ke > 0) & ~disp
     ax.plot(I[er], xi[er], "o", color="tab:red", label="erosion")
     ax.plot(I[~er & ~disp], xi[~er & ~disp], "s", mfc="none", color="tab:blue", label="no erosion")

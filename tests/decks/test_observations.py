@@ -126,6 +126,19 @@ class Observations(unittest.TestCase):
             self.assertIn(f"**{b['verdict']}**: {b['measured']}", full[k + 2])
             self.assertNotIn(g["criterion"], short[k + 2])
 
+    def test_realisation_scatter_does_not_unmake_erosion(self):
+        # errors that carry an 80 % realisation scatter weigh the fits, but whether a point
+        # erodes is decided by its own slope error: the same thresholds and erosion fit
+        pts = synthetic()
+        wide = [dict(p, Ke_ti_serr=p["Ke_ti_err"], Ke_ti_err=0.8 * p["Ke_ti"] + p["Ke_ti_err"]) for p in pts]
+        self.assertEqual(ob.erosion_thresholds(wide), ob.erosion_thresholds(pts))
+        self.assertEqual([ob.eroding(p) for p in wide], [ob.eroding(p) for p in pts])
+        self.assertTrue(any(ob.eroding(p) for p in pts))
+        f_wide, _ = scaling.analyse(wide, nboot=5)
+        self.assertTrue(math.isfinite(f_wide["alpha_e"]) and math.isfinite(f_wide["I0"]))
+        # without the own error the wide errors alone would say no point erodes
+        self.assertFalse(any(ob.eroding(dict(p, Ke_ti_serr=p["Ke_ti_err"])) for p in wide))
+
     def test_thresholds(self):
         th = dict(ob.erosion_thresholds(synthetic()))
         # eroding iff I^(1/4)/xi > X0: I_c = (X0 xi)^4 where it falls inside the grid
