@@ -458,7 +458,7 @@ def study_combination(points):
         e = np.array([p[f"K{m}_ti_err"] for p in use])
         try:
             if m == "e":
-                er = (y > 0) & (y > 2 * np.abs(e))
+                er = np.array([scaling.eroding(p) for p in use], bool)
                 f = scaling.fit_truncated_power_law(X, np.where(er, y, 0.0), e, er)
             else:
                 f = scaling.fit_power_law(X, y, e)

@@ -38,9 +38,8 @@ MAX_ERR = 0.5        # an exponent known worse than this is undetermined: "not t
 
 
 def eroding(p):
-    """A point erodes when its normalised erosion rate is positive and more than twice its
-    own slope's error (the criterion scaling.py uses for the threshold fit)."""
-    return p["Ke_ti"] > 0 and p["Ke_ti"] > 2 * abs(scaling.own_err(p, "e"))
+    """A point erodes: scaling.eroding (K_e t_i above twice its own slope's error)."""
+    return scaling.eroding(p)
 
 
 def _grid(points):

@@ -231,6 +231,12 @@ def own_err(r, m):
     return r.get(f"K{m}_ti_serr", r[f"K{m}_ti_err"])
 
 
+def eroding(r, floor=0.0):
+    """A point erodes when its K_e t_i is above `floor` and more than twice its own slope's
+    error: the one criterion of the threshold fits, the phase diagram and the checks."""
+    return bool(r["Ke_ti"] > floor and r["Ke_ti"] > 2 * abs(own_err(r, "e")))
+
+
 def analyse(rows, nboot=100, erosion_floor=None):
     """rows: list of dicts with I, xi, Kg_ti, Kg_ti_err, Kb_ti, ..., Ke_ti_err (the errors
     that weigh the fits), optionally Ke_ti_serr (own_err) and dispersed (bool).  Returns
@@ -290,9 +296,8 @@ def _analyse_mode(m, use, I, xi, fits, extra, nboot, erosion_floor):
     e = np.array([r[f"K{m}_ti_err"] for r in use])
     if m == "e":
         floor = erosion_floor if erosion_floor is not None else 0.0
-        own = np.array([own_err(r, m) for r in use])
-        eroding = (y > floor) & (y > 2 * np.abs(own))
-        yc = np.where(eroding, y, 0.0)
+        erodes = np.array([eroding(r, floor) for r in use], bool)
+        yc = np.where(erodes, y, 0.0)
     else:
         yc = y
     c = collapse(I, xi, yc, e, BETA[m], nboot=nboot)
@@ -300,9 +305,9 @@ def _analyse_mode(m, use, I, xi, fits, extra, nboot, erosion_floor):
         # the master curve of erosion is truncated at a threshold, so the combination
         # must also separate eroding from non-eroding runs: among the alphas with the
         # fewest points on the wrong side of the best threshold, the best collapse
-        c = separating_alpha(I, xi, eroding, c, yc)
+        c = separating_alpha(I, xi, erodes, c, yc)
     X = I ** c["alpha"] * xi ** BETA[m]
-    p = fit_truncated_power_law(X, yc, e, eroding) if m == "e" else fit_power_law(X, yc, e)
+    p = fit_truncated_power_law(X, yc, e, erodes) if m == "e" else fit_power_law(X, yc, e)
     if p["scatter"] > 0 and nboot > 0:
         # the runs scatter about the master curve more than their slope errors say: the
         # bootstrap of alpha redraws each rate within that scatter too
@@ -430,9 +435,7 @@ def plot_all(rows, fits, extra, outdir):
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
-    ke = np.array([r["Ke_ti"] for r in rows])
-    kee = np.array([own_err(r, "e") for r in rows])
-    er = (ke > 2 * np.abs(kee)) & (ke > 0) & ~disp
+    er = np.array([eroding(r) for r in rows], bool) & ~disp
     ax.plot(I[er], xi[er], "o", color="tab:red", label="erosion")
     ax.plot(I[~er & ~disp], xi[~er & ~disp], "s", mfc="none", color="tab:blue", label="no erosion")
     # the legend names the dispersed class even when no run is in it
