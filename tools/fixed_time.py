@@ -692,6 +692,7 @@ def main(argv=None):
             if sf[m] is not None:
                 entry[f"n_{m}_study_X"] = sf[m]["n"]
                 entry[f"n_{m}_study_X_err"] = sf[m]["n_err"]
+        plot_raw(pts, sub, proto)         # figure 5 in every window
         if proto == "whole":
             plot_raw(pts, res, proto)
     with open(os.path.join(res, "fits.json"), "w") as f:
