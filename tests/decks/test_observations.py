@@ -6,7 +6,6 @@ import os
 import sys
 import unittest
 
-import numpy as np
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(SRC, "tools"))
