@@ -94,7 +94,11 @@ def fit_windows(pdir, base, series):
     return rows
 
 
+BASE_KEYS = ("name", "I_target", "gamma_s", "kn", "perturb", "duration", "dt")
+
+
 def run_base(name, v):
+    """The fields of a run's rows that come from its deck variables (BASE_KEYS)."""
     return {"name": name, "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]),
             "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0")),
             "duration": float(v.get("duration", "0")), "dt": float(v.get("dt", "7e-7"))}
@@ -121,7 +125,6 @@ def stiffness_checks(d, rows, soft, scatter):
     the soft run's: its series is cut there) in every protocol.  The ratio's error combines
     both slopes' standard errors and, when measured, the realisation sd of one run
     (run_sd of scatter[protocol][mode]) for each of the two runs."""
-    vars_ = dict(finished(d))
     lines = ["| point | k_n | protocol | window (s) | mode | K t_i, this k_n | K t_i, k_n = %g | ratio |"
              " ratio − 1 in errors | I, this / soft | ⟨f_n⟩, this / soft |" % soft,
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -139,8 +142,8 @@ def stiffness_checks(d, rows, soft, scatter):
         T = r["duration"] if r["duration"] > 0 else float("inf")
         cut = truncated(series, q["dt"], T)
         mine = {x["protocol"]: x for x in rows if x["name"] == r["name"]}
-        theirs = {x["protocol"]: x for x in fit_windows(os.path.join(d, q["name"]),
-                                                         run_base(q["name"], vars_[q["name"]]), cut)}
+        base = {k: q[k] for k in BASE_KEYS}          # the soft run's deck variables
+        theirs = {x["protocol"]: x for x in fit_windows(os.path.join(d, q["name"]), base, cut)}
         for proto, _, _ in PROTOCOLS:
             a, b = mine[proto], theirs[proto]
             for m in MODES:
@@ -369,12 +372,18 @@ def plot_raw(points, outdir, proto):
     plt.close(fig)
 
 
+def sweep_stiffness(rows):
+    """The sweep's own k_n: the most common one (the softest of a tie); runs at another
+    k_n are the stiffness checks."""
+    kns = [r["kn"] for r in rows]
+    return min(set(kns), key=lambda k: (-kns.count(k), k)) if kns else None
+
+
 def soft_whole(rows):
-    """The whole-run rows of the first realisation at the sweep's own (softest) k_n: the
-    runs the figures of single runs draw."""
-    w = [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0]
-    soft = min((r["kn"] for r in w), default=None)
-    return [r for r in w if r["kn"] == soft]
+    """The whole-run rows of the first realisation at the sweep's own k_n: the runs the
+    figures of single runs draw."""
+    soft = sweep_stiffness(rows)
+    return [r for r in rows if r["protocol"] == "whole" and r["perturb"] == 0 and r["kn"] == soft]
 
 
 def plot_M_and_forces(d, rows, points, outdir):
@@ -658,8 +667,7 @@ def main(argv=None):
     rows = runs(a.dir)
     if not rows:
         sys.exit(f"no finished point in {a.dir}")
-    kns = [r["kn"] for r in rows]
-    soft = min(set(kns), key=lambda k: (-kns.count(k), k))    # the sweep's own stiffness
+    soft = sweep_stiffness(rows)
     cols = list(rows[0].keys())
     with open(os.path.join(res, "runs.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)

@@ -37,9 +37,8 @@ RATE_REL = 0.1       # "well-defined mean rate": relative standard error of K_e 
 MAX_ERR = 0.5        # an exponent known worse than this is undetermined: "not testable"
 
 
-def eroding(p):
-    """A point erodes: scaling.eroding (K_e t_i above twice its own slope's error)."""
-    return scaling.eroding(p)
+# a point erodes: K_e t_i above twice its own slope's error (one criterion for all)
+eroding = scaling.eroding
 
 
 def _grid(points):

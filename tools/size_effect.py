@@ -24,6 +24,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import agg_analysis  # noqa: E402
+import fixed_time  # noqa: E402  (run_sd: one run's realisation sd)
 import sweep  # noqa: E402
 
 MODES = ("g", "b", "e")
@@ -88,8 +89,8 @@ def main(argv=None):
                 c = f"{q:.2f} ± {err:.2f}"
                 if scatter and scatter.get(w) and np.isfinite(scatter[w][m][1]):
                     # one reduced run's realisation sd at its rate, as a fraction of the ratio
-                    a, r = scatter[w][m]
-                    c += f" (± {abs(q) * math.hypot(a, r * y) / y if y else math.nan:.2f})"
+                    sd = fixed_time.run_sd(scatter[w][m], y)
+                    c += f" (± {abs(q) * sd / y if y else math.nan:.2f})"
                 cells.append(c)
             lines.append(f"| {n} | {w} | " + " | ".join(cells) + " |")
     with open(os.path.join(res, "size_effect.md"), "w") as f:
