@@ -441,6 +441,10 @@ int FixCapillaryBridge::pack_forward_comm(int n, int *list, double *buf, int /*p
 
 void FixCapillaryBridge::unpack_forward_comm(int n, int first, double *buf)
 {
+  // a swap that receives no atom (the edge of a non-periodic dimension split over
+  // ranks) receives no message either: buf then holds an older message, and the
+  // sparse form would read its header
+  if (n == 0) return;
   int m = 0;
   if (comm_mode == COMM_SELFTAG) {
     for (int i = first; i < first + n; i++) selftag[i] = (tagint) ubuf(buf[m++]).i;
@@ -561,8 +565,11 @@ int FixCapillaryBridge::pack_reverse_comm(int n, int first, double *buf)
   return m;
 }
 
-void FixCapillaryBridge::unpack_reverse_comm(int /*n*/, int *list, double *buf)
+void FixCapillaryBridge::unpack_reverse_comm(int n, int *list, double *buf)
 {
+  // as in unpack_forward_comm: no atom sent in this swap, no message received, and
+  // buf is stale (reading it would post an older swap's messages to unrelated atoms)
+  if (n == 0) return;
   int m = 1;
   const int natoms = static_cast<int>(buf[0]);
   for (int k = 0; k < natoms; k++) {

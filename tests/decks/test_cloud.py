@@ -34,8 +34,9 @@ def cloud_data(a=1.3e-3, n=(5, 5, 4), seed=1):
 
 
 def cloud(pair="capillary", skin=0.4 * DMIN, a=1.3e-3, liquid=4 * V, steps=0, dump_every=0,
-          body="", lub=True, setup=True):
-    """The deck for the cloud of cloud_data(a); the data file is passed as cloud.data."""
+          body="", lub=True, setup=True, boundary="p p p", processors=""):
+    """The deck for the cloud of cloud_data(a); the data file is passed as cloud.data.
+    A fixed (f) z boundary gets reflecting walls at the box's faces."""
     lubkw = "lubrication 1e-3 4e-7" if lub else ""
     if pair == "capillary":
         ps = "pair_style granular/capillary"
@@ -58,7 +59,8 @@ def cloud(pair="capillary", skin=0.4 * DMIN, a=1.3e-3, liquid=4 * V, steps=0, du
 units si
 atom_style sphere
 atom_modify map array
-boundary p p p
+boundary {boundary}
+{processors}
 comm_modify vel yes
 fix liq all property/atom d_liquid ghost yes
 read_data cloud.data
@@ -66,6 +68,7 @@ set type 1 d_liquid {liquid}
 """
     if not setup:
         head = ""
+    walls = "fix zwalls all wall/reflect zlo EDGE zhi EDGE" if boundary.split()[2] == "f" else ""
     return head + f"""
 neighbor {skin} bin
 neigh_modify every 1 delay 0 check yes
@@ -73,6 +76,7 @@ neigh_modify every 1 delay 0 check yes
 {pc}
 timestep 5e-7
 fix nve all nve/sphere
+{walls}
 {body}
 """
 
@@ -174,6 +178,36 @@ print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
                 for i in d1:
                     self.assertAlmostEqual(d1[i][6], dn[i][6], delta=1e-12 * V)
         self.assertLess(formed[0.7 * V], formed[4 * V], "short liquid refused no bridge")
+
+    def test_serial_equals_mpi_nonperiodic_split(self):
+        # z fixed and split over 2 and 4 ranks: the swaps at the box's z faces exchange
+        # no atoms, and comm then hands the fix a receive buffer holding an older
+        # message (a bug hung the run or posted stale bridge messages to other atoms)
+        body = """
+run 600
+write_dump all custom final.dump id fx fy fz x y z d_liquid modify sort id format float %.17g
+print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
+"""
+        ref, w1 = run_cloud(body=STATS + body, boundary="p p f")
+        s1 = ct.values(ref, "s")[0]
+        self.assertGreater(s1[3] * s1[4], 0, "no bridge formed or ruptured: test vacuous")
+        self.assertRel(s1[5], 100 * 4 * V, 1e-13, "total liquid, serial")
+        for npr in (2, 4):
+            with self.subTest(nprocs=npr):
+                out, wn = run_cloud(body=STATS + body, nprocs=npr, boundary="p p f",
+                                    processors=f"processors 1 1 {npr}")
+                self.assertIn(f"1 by 1 by {npr} MPI processor grid", out)
+                sn = ct.values(out, "s")[0]
+                self.assertEqual(s1[0], sn[0], "bridge count")
+                self.assertEqual(s1[3:5], sn[3:5], "bridges formed, ruptured")
+                for k in (1, 2, 5):
+                    self.assertRel(s1[k], sn[k], 1e-12, "liquid")
+                compare_dumps(self, os.path.join(w1, "final.dump"),
+                              os.path.join(wn, "final.dump"), 1e-10)
+                _, d1 = ct.read_dump(os.path.join(w1, "final.dump"))
+                _, dn = ct.read_dump(os.path.join(wn, "final.dump"))
+                for i in d1:
+                    self.assertAlmostEqual(d1[i][6], dn[i][6], delta=1e-12 * V)
 
     def test_newton_off_same_bridges(self):
         # newton off: each owner evaluates its own side of a bridge to a ghost, the lower
