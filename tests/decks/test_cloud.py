@@ -109,6 +109,30 @@ def compare_dumps(tc, a, b, tol):
     return worst
 
 
+MPI_BODY = STATS + """
+run 600
+write_dump all custom final.dump id fx fy fz x y z d_liquid modify sort id format float %.17g
+print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
+"""
+
+
+def assert_same_as_serial(tc, s1, w1, outn, wn, msg):
+    """A run of MPI_BODY on several ranks (output outn, directory wn) against the serial
+    one (its CAP s row s1, directory w1): the same bridges and events, liquids to 1e-12,
+    forces to 1e-10 of the largest, the liquid of every atom to 1e-12 V."""
+    sn = ct.values(outn, "s")[0]
+    tc.assertEqual(s1[0], sn[0], "bridge count, " + msg)
+    tc.assertEqual(s1[3], sn[3], "bridges formed, " + msg)
+    tc.assertEqual(s1[4], sn[4], "bridges ruptured, " + msg)
+    for k in (1, 2, 5):
+        tc.assertRel(s1[k], sn[k], 1e-12, "liquid, " + msg)
+    compare_dumps(tc, os.path.join(w1, "final.dump"), os.path.join(wn, "final.dump"), 1e-10)
+    _, d1 = ct.read_dump(os.path.join(w1, "final.dump"))
+    _, dn = ct.read_dump(os.path.join(wn, "final.dump"))
+    for i in d1:
+        tc.assertAlmostEqual(d1[i][6], dn[i][6], delta=1e-12 * V)
+
+
 def assert_identical_dumps(tc, a, b):
     """Every column of every atom equal to the last bit."""
     cols, da = ct.read_dump(a)
@@ -146,68 +170,35 @@ run 4000
             self.assertRel(r[10], 100 * 4 * V, 1e-13, "total liquid")
 
     def test_serial_equals_mpi(self):
-        body = STATS + """
-run 600
-write_dump all custom final.dump id fx fy fz x y z d_liquid modify sort id format float %.17g
-print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
-"""
         formed = {}
         # ample liquid (4 V each), and short (0.7 V: about one share each), where the
         # payment rule decides which bridges form
         for liquid in (4 * V, 0.7 * V):
-            out1, w1 = run_cloud(body=body, nprocs=1, liquid=liquid)
+            out1, w1 = run_cloud(body=MPI_BODY, nprocs=1, liquid=liquid)
             s1 = ct.values(out1, "s")[0]
             formed[liquid] = s1[3]
-            _, d1 = ct.read_dump(os.path.join(w1, "final.dump"))
             # 2, 4 and 8 ranks (oversubscribed): the events cross 1, 2 and 3 directions of
             # subdomain boundaries, and 8 ranks give 12-atom subdomains
             for npr in (2, 4, 8):
-                outn, wn = run_cloud(body=body, nprocs=npr, liquid=liquid)
+                outn, wn = run_cloud(body=MPI_BODY, nprocs=npr, liquid=liquid)
                 self.assertIn(f"with {npr} MPI tasks", outn)
-                sn = ct.values(outn, "s")[0]
-                msg = f"{npr} ranks, liquid {liquid / V:g} V"
-                self.assertEqual(s1[0], sn[0], "bridge count, " + msg)
-                self.assertEqual(s1[3], sn[3], "bridges formed, " + msg)
-                self.assertEqual(s1[4], sn[4], "bridges ruptured, " + msg)
-                for k in (1, 2, 5):
-                    self.assertRel(s1[k], sn[k], 1e-12, "liquid, " + msg)
-                compare_dumps(self, os.path.join(w1, "final.dump"),
-                              os.path.join(wn, "final.dump"), 1e-10)
-                # liquid per atom identical too
-                _, dn = ct.read_dump(os.path.join(wn, "final.dump"))
-                for i in d1:
-                    self.assertAlmostEqual(d1[i][6], dn[i][6], delta=1e-12 * V)
+                assert_same_as_serial(self, s1, w1, outn, wn, f"{npr} ranks, liquid {liquid / V:g} V")
         self.assertLess(formed[0.7 * V], formed[4 * V], "short liquid refused no bridge")
 
     def test_serial_equals_mpi_nonperiodic_split(self):
         # z fixed and split over 2 and 4 ranks: the swaps at the box's z faces exchange
         # no atoms, and comm then hands the fix a receive buffer holding an older
         # message (a bug hung the run or posted stale bridge messages to other atoms)
-        body = """
-run 600
-write_dump all custom final.dump id fx fy fz x y z d_liquid modify sort id format float %.17g
-print "CAP s ${nb} $(v_vbr:%.17g) $(v_free:%.17g) ${nf} ${nr} $(v_tot:%.17g)"
-"""
-        ref, w1 = run_cloud(body=STATS + body, boundary="p p f")
+        ref, w1 = run_cloud(body=MPI_BODY, boundary="p p f")
         s1 = ct.values(ref, "s")[0]
         self.assertGreater(s1[3] * s1[4], 0, "no bridge formed or ruptured: test vacuous")
         self.assertRel(s1[5], 100 * 4 * V, 1e-13, "total liquid, serial")
         for npr in (2, 4):
             with self.subTest(nprocs=npr):
-                out, wn = run_cloud(body=STATS + body, nprocs=npr, boundary="p p f",
+                out, wn = run_cloud(body=MPI_BODY, nprocs=npr, boundary="p p f",
                                     processors=f"processors 1 1 {npr}")
                 self.assertIn(f"1 by 1 by {npr} MPI processor grid", out)
-                sn = ct.values(out, "s")[0]
-                self.assertEqual(s1[0], sn[0], "bridge count")
-                self.assertEqual(s1[3:5], sn[3:5], "bridges formed, ruptured")
-                for k in (1, 2, 5):
-                    self.assertRel(s1[k], sn[k], 1e-12, "liquid")
-                compare_dumps(self, os.path.join(w1, "final.dump"),
-                              os.path.join(wn, "final.dump"), 1e-10)
-                _, d1 = ct.read_dump(os.path.join(w1, "final.dump"))
-                _, dn = ct.read_dump(os.path.join(wn, "final.dump"))
-                for i in d1:
-                    self.assertAlmostEqual(d1[i][6], dn[i][6], delta=1e-12 * V)
+                assert_same_as_serial(self, s1, w1, out, wn, f"{npr} ranks along a fixed z")
 
     def test_newton_off_same_bridges(self):
         # newton off: each owner evaluates its own side of a bridge to a ghost, the lower
