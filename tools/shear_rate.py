@@ -1,0 +1,305 @@
+"""The shear rate a run really has: slopes of the measured velocity profile v_x(z).
+
+The study (SPEC 4, 6) sets the shear rate to v/h because its shear is "nearly uniform ...
+independently of the values of xi and I".  Ours is not always: this module measures, from a
+run's profile.dat (fix ave/chunk of in.shear) and series.dat, the slope of v_x(z) in four
+ways, each as a ratio r to the nominal rate v/h (r = 1 for uniform shear without slip):
+
+  whole        linear fit over the whole flow (bins between the two wall crests)
+  central      linear fit over the central half of the gap, 1/4 < zeta < 3/4
+  layers       (v_x of the top layer - v_x of the bottom layer) / their distance; a layer is
+               the flow within one <d> of a wall crest
+  agg          linear fit over the agglomerate's height: its centre of mass z_c +- a, with a
+               = sqrt(5) sd_z of its members' heights (the semi-axis along z of the uniform
+               ellipsoid with the same spread, as fix agglomerate's axes), from the member
+               column of profile.dat; runs written before that column existed use the gap's
+               centre (the probe's, where the agglomerate starts) and a = D/2 of the series
+  agg_dry      as agg, from the dry particles only (needs the member columns)
+
+zeta = (z - z_crest,bottom) / h, h the measured gap between the crests.  The ratios come
+from the count-weighted mean profile over the steady windows (those ending after strain
+`start`); their errors are the standard errors of the same slopes taken window by window
+(sd / sqrt(number of windows)).  The shear rate measured at the agglomerate's height is
+r_agg v/h: I_meas = r_agg I, t_i,meas = 1 / (r_agg v/h), K t_i,meas = K t_i / r_agg.
+
+  measured(outdir, start=1.0, end=None) -> dict of ratios, errors, the band, gdot_nominal,
+                                          gdot_agg (1/s); None if the run has no profile
+  profile_windows(outdir)               -> (series, [(step, {column: array})])
+  ratios(zeta, vx_over_v, count, band)  -> the four slopes of one profile (pure function)
+
+Command line:
+  /usr/bin/python3 tools/shear_rate.py RUNDIR [RUNDIR ...] [--start 1] [--end E]
+      [--json FILE] [--plot FILE.png] [--labels a,b,...]
+prints one row per run and optionally writes the numbers and a plot of the mean profiles.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import agg_analysis  # noqa: E402
+
+CENTRAL = (0.25, 0.75)
+KEYS = ("whole", "central", "layers", "agg", "agg_dry")
+
+
+def read_chunks(path):
+    """fix ave/chunk file with named columns: [(step, {name: array})].  The names come from
+    the third header line ('# Chunk Coord1 Ncount vx density/number ...'); a LAMMPS value
+    v_NAME / c_NAME is keyed NAME."""
+    names, out = None, []
+    with open(path) as f:
+        lines = f.readlines()
+    body = []
+    for l in lines:
+        if l.startswith("#"):
+            w = l[1:].split()
+            if w and w[0] == "Chunk":
+                names = [x[2:] if x.startswith(("v_", "c_", "f_")) else x for x in w]
+        elif l.strip():
+            body.append(l)
+    if names is None:
+        raise ValueError(f"{path}: no '# Chunk ...' header")
+    k = 0
+    while k < len(body):
+        w = body[k].split()
+        step, nch = int(w[0]), int(w[1])
+        a = np.array([[float(x) for x in l.split()] for l in body[k + 1:k + 1 + nch]], ndmin=2)
+        out.append((step, {n: a[:, j] for j, n in enumerate(names)}))
+        k += nch + 1
+    return out
+
+
+def profile_windows(outdir):
+    s = agg_analysis.read_series(os.path.join(outdir, "series.dat"))
+    return s, read_chunks(os.path.join(outdir, "profile.dat"))
+
+
+def slope(zeta, y, w, lo, hi):
+    """Weighted least-squares slope of y(zeta) over the bins with lo <= zeta <= hi and w > 0
+    (weights: the bins' mean counts); nan with fewer than 3 bins."""
+    m = (zeta >= lo) & (zeta <= hi) & (w > 0) & np.isfinite(y)
+    if m.sum() < 3:
+        return float("nan")
+    x, y, w = zeta[m], y[m], w[m]
+    xm = np.sum(w * x) / np.sum(w)
+    ym = np.sum(w * y) / np.sum(w)
+    return float(np.sum(w * (x - xm) * (y - ym)) / np.sum(w * (x - xm) ** 2))
+
+
+def layer_mean(zeta, y, w, lo, hi):
+    m = (zeta >= lo) & (zeta <= hi) & (w > 0) & np.isfinite(y)
+    return float(np.sum(w[m] * y[m]) / np.sum(w[m])), float(np.sum(w[m] * zeta[m]) / np.sum(w[m]))
+
+
+def ratios(zeta, vx, count, band, layer=None, vx_dry=None, count_dry=None):
+    """The slopes of one profile v_x/v against zeta (so each is a ratio to v/h).
+    band = (lo, hi) in zeta: the agglomerate's height; layer: the thickness of a wall
+    layer in zeta (one <d> / h); vx_dry, count_dry: the dry particles' profile."""
+    out = {"whole": slope(zeta, vx, count, 0.0, 1.0),
+           "central": slope(zeta, vx, count, *CENTRAL),
+           "agg": slope(zeta, vx, count, *band)}
+    if layer is not None:
+        vb, zb = layer_mean(zeta, vx, count, 0.0, layer)
+        vt, zt = layer_mean(zeta, vx, count, 1.0 - layer, 1.0)
+        out["layers"] = (vt - vb) / (zt - zb)
+    else:
+        out["layers"] = float("nan")
+    out["agg_dry"] = (slope(zeta, vx_dry, count_dry, *band) if vx_dry is not None
+                      else float("nan"))
+    return out
+
+
+def _window_state(series, step0, step1):
+    """Means of the series rows inside (step0, step1] (the last row before if none)."""
+    st = series["TimeStep"]
+    m = (st > step0) & (st <= step1)
+    if not m.any():
+        m = st == st[st <= step1].max() if (st <= step1).any() else st == st[0]
+    g = {k: float(np.mean(series[k][m])) for k in ("h", "zbot", "ztop", "vtop", "davg")}
+    g["Dagg"] = float(np.mean(series["Dagg"][m])) if "Dagg" in series else float("nan")
+    g["zb"] = g["zbot"] + 0.5 * (g["ztop"] - g["zbot"] - g["h"])     # bottom crest
+    return g
+
+
+def _dry(tab):
+    """The dry particles' vx and count per bin from the member columns (fix ave/chunk
+    norm sample: member = fraction of members, mvx = mean of member * vx)."""
+    if "member" not in tab or "mvx" not in tab:
+        return None, None
+    n = tab["Ncount"]
+    nd = n * (1.0 - tab["member"])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        vd = np.where(nd > 1e-9, (n * tab["vx"] - n * tab["mvx"]) / np.where(nd > 1e-9, nd, 1), np.nan)
+    return vd, nd
+
+
+def _band(tab, zeta, g):
+    """(lo, hi, zc, a, source) of the agglomerate in zeta units."""
+    if "member" in tab:
+        nm = tab["Ncount"] * tab["member"]
+        if nm.sum() > 0:
+            zc = float(np.sum(nm * zeta) / nm.sum())
+            sd = float(math.sqrt(max(np.sum(nm * (zeta - zc) ** 2) / nm.sum(), 0.0)))
+            a = math.sqrt(5.0) * sd
+            return zc - a, zc + a, zc, a, "members"
+    a = 0.5 * g["Dagg"] / g["h"] if math.isfinite(g["Dagg"]) else 0.125
+    return 0.5 - a, 0.5 + a, 0.5, a, "gap centre, D/2"
+
+
+def measured(outdir, start=1.0, end=None):
+    """Ratios of the measured shear rates to v/h over the steady windows (strain in
+    [start, end]); None if outdir has no profile.dat."""
+    if not os.path.isfile(os.path.join(outdir, "profile.dat")):
+        return None
+    s, wins = profile_windows(outdir)
+    strain, steps = s["strain_now"], s["TimeStep"]
+    s0 = float(np.interp(start, strain, steps)) if strain[-1] >= start else float(steps[len(steps) // 2])
+    s1 = float(np.interp(end, strain, steps)) if end is not None and strain[-1] > end else float(steps[-1]) + 1
+    prev = [0] + [w[0] for w in wins[:-1]]
+    sel = [(p, st, tab) for p, (st, tab) in zip(prev, wins) if s0 < st <= s1]
+    if not sel:
+        sel = [(prev[-1], wins[-1][0], wins[-1][1])]
+    per = {k: [] for k in KEYS}
+    acc = None
+    for p, st, tab in sel:
+        g = _window_state(s, p, st)
+        zeta = (tab["Coord1"] - g["zb"]) / g["h"]
+        vx = tab["vx"] / g["vtop"]
+        vd, nd = _dry(tab)
+        lo, hi, zc, a, src = _band(tab, zeta, g)
+        r = ratios(zeta, vx, tab["Ncount"], (lo, hi), g["davg"] / g["h"],
+                   None if vd is None else vd / g["vtop"], nd)
+        for k in KEYS:
+            per[k].append(r[k])
+        # the mean profile: count-weighted sums, on the bins of the first window
+        n = tab["Ncount"]
+        row = {"n": n, "nv": n * vx, "zeta": n * zeta, "h": g["h"], "v": g["vtop"], "d": g["davg"],
+               "band": (lo, hi, zc, a), "src": src, "D": g["Dagg"]}
+        for k in ("prad", "vx2", "vy2", "vz2"):
+            if k in tab:
+                row["n_" + k] = n * tab[k] / (1.0 if k == "prad" else g["vtop"] ** 2)
+        if vd is not None:
+            row["nd"] = nd
+            row["ndv"] = np.where(nd > 0, nd * np.nan_to_num(vd) / g["vtop"], 0.0)
+            row["nm"] = n * tab["member"]
+        if acc is None:
+            acc = {k: [] for k in row}
+        for k in row:
+            acc[k].append(row[k])
+    cnt = np.sum(acc["n"], axis=0)
+    ok = cnt > 0
+    zeta = np.where(ok, np.sum(acc["zeta"], axis=0) / np.where(ok, cnt, 1), np.nan)
+    vx = np.where(ok, np.sum(acc["nv"], axis=0) / np.where(ok, cnt, 1), np.nan)
+    h, v, d = (float(np.mean(acc[k])) for k in ("h", "v", "d"))
+    band = tuple(float(np.mean([b[j] for b in acc["band"]])) for j in range(4))
+    res = {"outdir": outdir, "start": start, "end": end, "windows": len(sel),
+           "h": h, "v": v, "davg": d, "gdot_nominal": v / h, "band_source": acc["src"][0],
+           "band": band[:2], "z_agg": band[2], "a_agg": band[3],
+           "profile": {"zeta": zeta, "vx_over_v": vx, "count": cnt / len(sel)}}
+    # mean radius and granular temperature per bin (units of <d> and v^2), where written
+    for k in ("prad", "vx2", "vy2", "vz2"):
+        if "n_" + k in acc:
+            res["profile"][k] = np.where(ok, np.sum(acc["n_" + k], axis=0) / np.where(ok, cnt, 1), np.nan)
+    if "vx2" in res["profile"]:
+        p = res["profile"]
+        p["d_over_davg"] = 2 * p["prad"] / d
+        p["T_over_v2"] = (p["vx2"] - vx ** 2 + p["vy2"] + p["vz2"]) / 3
+    vxd = nd = None
+    if "nd" in acc:
+        nd = np.sum(acc["nd"], axis=0)
+        vxd = np.where(nd > 0, np.sum(acc["ndv"], axis=0) / np.where(nd > 0, nd, 1), np.nan)
+        res["profile"]["vx_dry_over_v"] = vxd
+        res["profile"]["members"] = np.sum(acc["nm"], axis=0) / len(sel)
+    mean = ratios(zeta, vx, cnt, band[:2], d / h, vxd, nd)
+    for k in KEYS:
+        res[k] = mean[k]
+        vals = np.array([x for x in per[k] if math.isfinite(x)])
+        res[k + "_err"] = (float(np.std(vals, ddof=1) / math.sqrt(len(vals))) if len(vals) > 1
+                           else float("nan"))
+    res["central_over_whole"] = res["central"] / res["whole"]
+    c, w = np.array(per["central"]), np.array(per["whole"])
+    q = c / w
+    res["central_over_whole_err"] = (float(np.std(q, ddof=1) / math.sqrt(len(q))) if len(q) > 1
+                                     else float("nan"))
+    res["gdot_agg"] = res["agg"] * res["gdot_nominal"]
+    return res
+
+
+def row_text(label, r):
+    f = lambda k: f"{r[k]:.3f} +- {r[k + '_err']:.3f}" if math.isfinite(r[k]) else "-"
+    return (f"| {label} | {r['windows']} | {f('whole')} | {f('central')} | "
+            f"{f('central_over_whole')} | {f('layers')} | {f('agg')} | {f('agg_dry')} | "
+            f"{r['z_agg']:.2f} +- {r['a_agg']:.2f} |")
+
+
+HEADER = ("| run | windows | whole | central half | central / whole | top-bottom layers | "
+          "agglomerate's height | dry at its height | agglomerate z / h |\n"
+          "|---|---|---|---|---|---|---|---|---|")
+
+
+def plot(results, labels, path, title=None):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 6))
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(results), 1)))
+    for c, lab, r in zip(colours, labels, results):
+        p = r["profile"]
+        ok = p["count"] > 0.1 * np.median(p["count"][p["count"] > 0])
+        ax.plot(p["vx_over_v"][ok], p["zeta"][ok], "o-", ms=2.5, lw=0.8, color=c,
+                label=f"{lab}: central/whole {r['central_over_whole']:.2f}")
+        ax.axhspan(r["band"][0], r["band"][1], color=c, alpha=0.07)
+    ax.plot([0, 1], [0, 1], "k:", lw=0.8, label="uniform shear $v_x = v\\,\\zeta$")
+    ax.axhline(0.25, color="gray", lw=0.5, ls="--")
+    ax.axhline(0.75, color="gray", lw=0.5, ls="--")
+    ax.set_xlabel("$v_x / v$ (v: top-wall velocity, m/s over m/s)")
+    ax.set_ylabel("$\\zeta$ = height above the bottom wall crest / h")
+    ax.set_xlim(-0.05, 1.05)
+    ax.set_ylim(-0.05, 1.05)
+    if title:
+        ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--start", type=float, default=1.0, help="strain where the steady part starts")
+    ap.add_argument("--end", type=float, default=None)
+    ap.add_argument("--labels", default=None, help="comma-separated labels (default: the run dirs)")
+    ap.add_argument("--json", default=None)
+    ap.add_argument("--plot", default=None)
+    ap.add_argument("--title", default=None)
+    a = ap.parse_args(argv)
+    labels = a.labels.split(",") if a.labels else a.runs
+    res, labs = [], []
+    print(HEADER)
+    for lab, d in zip(labels, a.runs):
+        r = measured(d, a.start, a.end)
+        if r is None:
+            print(f"| {lab} | no profile.dat |")
+            continue
+        res.append(r)
+        labs.append(lab)
+        print(row_text(lab, r))
+    if a.json:
+        keep = [{k: v for k, v in r.items() if k != "profile"} for r in res]
+        for lab, r in zip(labs, keep):
+            r["label"] = lab
+        with open(a.json, "w") as f:
+            json.dump(keep, f, indent=1)
+    if a.plot and res:
+        plot(res, labs, a.plot, a.title)
+    return res
+
+
+if __name__ == "__main__":
+    main()
