@@ -74,6 +74,28 @@ def read_chunks(path):
     return out
 
 
+def pad_windows(wins):
+    """The windows on common bins: the bins start at the box's lower bound (the fixed
+    bottom wall), so bin k is at the same height in every window; the box grows and
+    shrinks at the top with the plate, so windows differ by empty bins at the top.  Each
+    table is padded to the most bins (count 0) with the bin centres continued."""
+    n = max(len(t["Coord1"]) for _, t in wins)
+    out = []
+    for st, t in wins:
+        k = len(t["Coord1"])
+        if k < n:
+            dz = t["Coord1"][1] - t["Coord1"][0] if k > 1 else 0.0
+            t = {c: np.concatenate([a, np.zeros(n - k)]) for c, a in t.items()}
+            t["Coord1"][k:] = t["Coord1"][k - 1] + dz * np.arange(1, n - k + 1)
+        out.append((st, t))
+    z0 = out[0][1]["Coord1"]
+    for st, t in out:
+        if not np.allclose(t["Coord1"], z0, rtol=0, atol=1e-6 * (abs(z0).max() + 1e-30)):
+            raise ValueError(f"profile window at step {st}: the bins moved (the box's lower "
+                             "bound is not fixed)")
+    return out
+
+
 def profile_windows(outdir):
     s = agg_analysis.read_series(os.path.join(outdir, "series.dat"))
     return s, read_chunks(os.path.join(outdir, "profile.dat"))
@@ -164,6 +186,8 @@ def measured(outdir, start=1.0, end=None):
     sel = [(p, st, tab) for p, (st, tab) in zip(prev, wins) if s0 < st <= s1]
     if not sel:
         sel = [(prev[-1], wins[-1][0], wins[-1][1])]
+    padded = pad_windows([(st, tab) for _, st, tab in sel])
+    sel = [(p, st, tab) for (p, _, _), (st, tab) in zip(sel, padded)]
     per = {k: [] for k in KEYS}
     acc = None
     for p, st, tab in sel:

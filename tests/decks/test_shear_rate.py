@@ -40,10 +40,13 @@ def member_fraction(z, peak=0.3):
     return peak * np.clip(1 - ((z - ZC) / A) ** 2, 0, None)
 
 
-def write_run(d, nbins=400, windows=8, noise=0.0, members=True, seed=3, dry_slope=None):
+def write_run(d, nbins=400, windows=8, noise=0.0, members=True, seed=3, dry_slope=None,
+              extra_top=0):
     """Writes d/series.dat and d/profile.dat.  With members, the dry particles follow
     f_all except in the band, where they have dry_slope, and the members the slope
-    S_MEMBERS about the centre, mixed so that the mean of all is f_all."""
+    S_MEMBERS about the centre, mixed so that the mean of all is f_all.  extra_top: every
+    other window has that many more (empty) bins at the top, as when the shrink-wrapped box
+    follows the plate up."""
     rng = np.random.default_rng(seed)
     os.makedirs(d, exist_ok=True)
     nstep = 1000
@@ -71,8 +74,13 @@ def write_run(d, nbins=400, windows=8, noise=0.0, members=True, seed=3, dry_slop
                 # the dry particles' own profile in the band; the members then make up the mean
                 vd = np.where(fm > 0, f_all(ZC) + dry_slope * (zeta - ZC), vx)
                 vm = np.where(fm > 0, (vx - (1 - fm) * vd) / np.where(fm > 0, fm, 1), vm)
-            f.write(f"{w * nstep} {nbins} {cnt.sum()}\n")
-            for k in range(nbins):
+            nb = nbins + (extra_top if w % 2 else 0)
+            f.write(f"{w * nstep} {nb} {cnt.sum()}\n")
+            for k in range(nb):
+                if k >= nbins:                     # empty bins above the flow
+                    zk = zb[-1] + (k - nbins + 1) * (zb[1] - zb[0])
+                    f.write(f"{k + 1} {zk:.9g} 0 0 0" + (" 0 0" if members else "") + "\n")
+                    continue
                 row = f"{k + 1} {zb[k]:.9g} {cnt[k]:g} {V * vx[k] * (cnt[k] > 0):.9g} {cnt[k] * 1e6:g}"
                 if members:
                     row += f" {fm[k]:.9g} {V * fm[k] * vm[k] * (cnt[k] > 0):.9g}"
@@ -111,6 +119,15 @@ class ShearRate(unittest.TestCase):
         self.assertAlmostEqual(r["gdot_agg"], r["agg"] * V / H, places=9)
         # a uniform profile would give 1 everywhere: this one is S-shaped
         self.assertLess(r["central_over_whole"], 0.9)
+
+    def test_windows_with_more_bins_at_the_top(self):
+        write_run(self.d, dry_slope=0.6)
+        ref = shear_rate.measured(self.d, start=0.5)
+        shutil.rmtree(self.d)
+        write_run(self.d, dry_slope=0.6, extra_top=7)
+        r = shear_rate.measured(self.d, start=0.5)
+        for k in shear_rate.KEYS:
+            self.assertAlmostEqual(r[k], ref[k], places=9)
 
     def test_old_profile_without_members_uses_the_gap_centre(self):
         write_run(self.d, members=False)
