@@ -26,6 +26,9 @@ r_agg v/h: I_meas = r_agg I, t_i,meas = 1 / (r_agg v/h), K t_i,meas = K t_i / r_
                                           gdot_agg (1/s); None if the run has no profile
   profile_windows(outdir)               -> (series, [(step, {column: array})])
   ratios(zeta, vx_over_v, count, band)  -> the four slopes of one profile (pure function)
+  use_measured(res, outdir, reading)    -> an agg_analysis.analyse() result with I, gdot and
+                                          every K t_i taken at the measured rate, the
+                                          nominal values beside them (the tools' --gdot)
 
 Command line:
   /usr/bin/python3 tools/shear_rate.py RUNDIR [RUNDIR ...] [--start 1] [--end E]
@@ -252,6 +255,42 @@ def measured(outdir, start=1.0, end=None):
                                      else float("nan"))
     res["gdot_agg"] = res["agg"] * res["gdot_nominal"]
     return res
+
+
+# which shear rate the fits use for I and t_i (the tools' --gdot): the measured one at the
+# agglomerate's height (the default), over the central half or the whole flow, or v/h
+GDOT_READINGS = ("agg", "central", "whole", "nominal")
+
+
+def use_measured(res, outdir, reading="agg", start=None, end=None):
+    """Rescale an agg_analysis.analyse() result to the measured shear rate: with r the
+    ratio of `reading` to v/h over the fit's window, gdot -> r gdot, I -> r I and every
+    normalised rate K t_i -> K t_i / r (t_i = 1 / gdot).  The nominal values stay beside
+    them (gdot_nominal, I_nominal, <key>_nominal); res["gdot_reading"] says which rate
+    the result now holds and res["gdot_ratio"], res["gdot_ratio_err"] its ratio to v/h.
+    A run without profile.dat, or with reading 'nominal', keeps v/h (ratio 1)."""
+    ratio, err, used = 1.0, 0.0, "nominal"
+    if reading != "nominal":
+        m = measured(outdir, res["start"] if start is None else start,
+                     res.get("end") if end is None else end)
+        if m is not None and math.isfinite(m[reading]) and m[reading] > 0:
+            ratio, err, used = m[reading], m[reading + "_err"], reading
+            res["shear_rate"] = {k: v for k, v in m.items() if k != "profile"}
+    res["gdot_nominal"], res["I_nominal"] = res["gdot"], res["I"]
+    res["gdot"], res["I"] = res["gdot"] * ratio, res["I"] * ratio
+    for k in [k for k in res if k.endswith("_ti") and hasattr(res[k], "_replace")]:
+        f = res[k]
+        res[k + "_nominal"] = f
+        res[k] = f._replace(slope=f.slope / ratio, slope_err=f.slope_err / ratio)
+    res["gdot_reading"], res["gdot_ratio"], res["gdot_ratio_err"] = used, ratio, err
+    return res
+
+
+def add_gdot_option(ap):
+    ap.add_argument("--gdot", choices=GDOT_READINGS, default="agg",
+                    help="shear rate for I and t_i: measured at the agglomerate's height (agg, "
+                         "default), over the central half or the whole flow, or v/h (nominal); "
+                         "tools/shear_rate.py")
 
 
 def row_text(label, r):

@@ -15,6 +15,7 @@ import numpy as np
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(SRC, "tools"))
+import agg_analysis  # noqa: E402
 import shear_rate  # noqa: E402
 
 H, DWALL, ZBOT, V, D = 0.02, 1.784e-3, 0.005, 0.3, 1.2e-3
@@ -163,6 +164,29 @@ class ShearRate(unittest.TestCase):
         # strain 8 over 8 windows: windows end at strain 1, 2, ..., 8
         self.assertEqual(shear_rate.measured(self.d, start=4.5)["windows"], 4)
         self.assertEqual(shear_rate.measured(self.d, start=0.0, end=3.0)["windows"], 3)
+
+    def test_use_measured_rescales_I_and_t_i(self):
+        write_run(self.d, dry_slope=0.6)
+        fit = agg_analysis.Fit(0.2, 0.0, 0.01, 0.0, 0.9, 10)
+        base = {"start": 0.5, "end": None, "gdot": V / H, "I": 0.08, "K_b_ti": fit, "K_b": fit}
+        r = shear_rate.use_measured(dict(base), self.d, "agg")
+        ratio = shear_rate.measured(self.d, 0.5)["agg"]
+        self.assertAlmostEqual(ratio, S_AGG, delta=0.01)
+        self.assertEqual(r["gdot_reading"], "agg")
+        self.assertAlmostEqual(r["gdot"], ratio * V / H, places=9)
+        self.assertAlmostEqual(r["I"], ratio * 0.08, places=12)
+        # K t_i = K / gdot: the same K over a smaller rate is a larger normalised rate
+        self.assertAlmostEqual(r["K_b_ti"].slope, 0.2 / ratio, places=12)
+        self.assertAlmostEqual(r["K_b_ti"].slope_err, 0.01 / ratio, places=12)
+        self.assertEqual(r["K_b_ti_nominal"], fit)
+        self.assertEqual(r["K_b"], fit)                       # per unit time: unchanged
+        self.assertAlmostEqual(r["I_nominal"], 0.08)
+        # nominal, and a run without a profile: v/h as before
+        n = shear_rate.use_measured(dict(base), self.d, "nominal")
+        self.assertEqual((n["gdot_ratio"], n["K_b_ti"]), (1.0, fit))
+        os.remove(os.path.join(self.d, "profile.dat"))
+        n = shear_rate.use_measured(dict(base), self.d, "agg")
+        self.assertEqual((n["gdot_reading"], n["I"]), ("nominal", 0.08))
 
     def test_command_line_writes_json_and_plot(self):
         write_run(self.d)
