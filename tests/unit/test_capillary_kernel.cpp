@@ -11,8 +11,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <random>
+#include <set>
 #include <vector>
 
 using namespace Capillary;
@@ -244,28 +247,206 @@ TEST(PaymentRule, AtomsThatCanPayAllDecideInOneRound)
   EXPECT_EQ(n, 1);
 }
 
-TEST(PaymentRule, RoundsGiveTheSequentialOutcomeWhateverTheOrder)
+// ---- the rule on a simulated decomposition
+//
+// Each atom is owned by one of P ranks, at a local index of its own (the ledgers are
+// ordered by local index, not by ID).  A candidate is found by one or both owners of its
+// atoms, sometimes twice (two images); each finder enters it directly in the ledger of
+// the atom it owns, and sends an offer to the owner of the other.  The offers reach
+// their ranks in a shuffled order (the order of the reverse comm's swaps is not the ID
+// order), and so do the declarations of every round.  Each rank then sees only its own
+// ledgers, its own atoms' liquid and the declarations sent to it.
+namespace {
+struct Decomp {
+  int P;
+  std::vector<int> owner, local;       // by atom ID
+  std::vector<std::vector<long>> id;    // by rank, local index -> ID
+};
+
+Decomp decompose(long n, int P, std::mt19937 &gen)
 {
-  // dense random candidate graphs with liquid short: the rounds form exactly the
-  // sequential rule's bridges, no atom pays more than it has, for any order of arrival
+  Decomp d{P, std::vector<int>(n + 1, -1), std::vector<int>(n + 1, -1),
+           std::vector<std::vector<long>>(P)};
+  std::uniform_int_distribution<int> rank(0, P - 1);
+  for (long a = 1; a <= n; a++) d.id[d.owner[a] = rank(gen)].push_back(a);
+  for (auto &ids : d.id) {
+    std::shuffle(ids.begin(), ids.end(), gen);
+    for (size_t k = 0; k < ids.size(); k++) d.local[ids[k]] = (int) k;
+  }
+  return d;
+}
+
+// how a rank arranges its ledgers before the rounds
+enum class Arrange {
+  SORTED,     // sort_ledgers(): by atom, then partner ID (the engine)
+  ARRIVAL,    // broken on purpose: by atom, but each atom's candidates in order of arrival
+};
+
+struct Outcome {
+  bool finished;      // no candidate left open within the round limit
+  Pairs formed;       // as seen from the lower ID's side, sorted
+  Pairs formed_hi;    // as seen from the higher ID's side, sorted
+  int rounds;
+};
+
+// the rounds, at most max_rounds of them
+Outcome distributed_rounds(std::vector<Cand> c, std::vector<double> &liq, const Decomp &d,
+                           Arrange arrange, std::mt19937 &gen, int max_rounds = 200)
+{
+  struct Msg {
+    int rank;
+    En e;
+  };
+  std::vector<std::vector<En>> L(d.P);
+  std::vector<Msg> offers;
+  auto enter = [&](int finder, long x, long y, double sx, double v) {
+    const En e = ledger_entry<long>(d.local[x], -1, y, sx, v);
+    if (d.owner[x] == finder) L[finder].push_back(e);
+    else offers.push_back({d.owner[x], e});
+  };
+  std::shuffle(c.begin(), c.end(), gen);    // each rank finds its candidates in any order
+  std::uniform_int_distribution<int> coin(0, 3);
+  for (const Cand &e : c) {
+    const int ra = d.owner[e.a], rb = d.owner[e.b];
+    std::vector<int> finders;
+    const int k = coin(gen);
+    if (ra == rb || k == 0) finders = {ra};
+    else if (k == 1) finders = {rb};
+    else finders = {ra, rb};                      // newton off: both owners find it
+    if (coin(gen) == 0) finders.push_back(finders[0]);    // and through a second image
+    for (int f : finders) {
+      enter(f, e.a, e.b, e.sa, e.sa + e.sb);
+      enter(f, e.b, e.a, e.sb, e.sa + e.sb);
+    }
+  }
+  std::shuffle(offers.begin(), offers.end(), gen);
+  for (const Msg &m : offers) L[m.rank].push_back(m.e);
+
+  std::vector<std::map<std::pair<int, long>, size_t>> where(d.P);
+  for (int r = 0; r < d.P; r++) {
+    std::vector<En> &l = L[r];
+    if (arrange == Arrange::SORTED) {
+      sort_ledgers(l);
+    } else {
+      std::vector<En> kept;
+      std::set<std::pair<int, long>> seen;
+      for (const En &e : l)
+        if (seen.insert({e.i, e.partner}).second) kept.push_back(e);
+      std::stable_sort(kept.begin(), kept.end(), [](const En &x, const En &y) { return x.i < y.i; });
+      l = kept;
+    }
+    for (size_t k = 0; k < l.size(); k++) where[r][{l[k].i, l[k].partner}] = k;
+  }
+
+  Outcome out{false, {}, {}, 0};
+  bool open = false;
+  for (int r = 0; r < d.P; r++) open |= !L[r].empty();
+  while (open && out.rounds < max_rounds) {
+    std::vector<Msg> decl;
+    for (int r = 0; r < d.P; r++) {
+      std::vector<En> &l = L[r];
+      for (size_t k = 0; k < l.size();) {
+        size_t e = k;
+        while (e < l.size() && l[e].i == l[k].i) e++;
+        declare(&l[k], (int) (e - k), liq[d.id[r][l[k].i]]);
+        k = e;
+      }
+      for (const En &e : l)
+        if (e.mine) {
+          const long me = d.id[r][e.i];
+          En m = ledger_entry<long>(d.local[e.partner], -1, me, 0.0, 0.0);
+          m.theirs_pays = e.mine_pays;
+          decl.push_back({d.owner[e.partner], m});
+        }
+    }
+    std::shuffle(decl.begin(), decl.end(), gen);
+    for (const Msg &m : decl) {
+      En &f = L[m.rank][where[m.rank].at({m.e.i, m.e.partner})];
+      f.theirs = 1;
+      f.theirs_pays = m.e.theirs_pays;
+    }
+    open = false;
+    for (int r = 0; r < d.P; r++)
+      for (En &e : L[r]) {
+        const long me = d.id[r][e.i];
+        if (decide(e)) {
+          liq[me] -= e.share;
+          if (me < e.partner) out.formed.emplace_back(me, e.partner);
+          else out.formed_hi.emplace_back(e.partner, me);
+        }
+        open |= e.open != 0;
+      }
+    out.rounds++;
+  }
+  out.finished = !open;
+  std::sort(out.formed.begin(), out.formed.end());
+  std::sort(out.formed_hi.begin(), out.formed_hi.end());
+  return out;
+}
+
+// dense random candidate graphs with liquid short (about half the candidates form)
+std::vector<Cand> random_graph(long n, int trial, std::mt19937 &gen, std::vector<double> &liq)
+{
+  std::uniform_real_distribution<double> u(0.0, 3.0), s(0.2, 1.2);
+  std::vector<Cand> c;
+  for (long a = 1; a <= n; a++)
+    for (long b = a + 1; b <= n; b += 1 + (a * b + trial) % 9) c.push_back({a, b, s(gen), s(gen)});
+  liq.assign(n + 1, 0.0);
+  for (long a = 1; a <= n; a++) liq[a] = u(gen);
+  return c;
+}
+}    // namespace
+
+TEST(PaymentRule, RoundsGiveTheSequentialOutcomeOnAnyDecomposition)
+{
+  // on 1 to 4 simulated ranks, with the offers and the declarations arriving in shuffled
+  // orders: the rounds form exactly the sequential rule's bridges, both atoms of a pair
+  // decide it alike, no atom pays more than it has
   std::mt19937 gen(7);
+  const long n = 80;
+  int max_rounds = 0;
   for (int trial = 0; trial < 20; trial++) {
-    std::uniform_real_distribution<double> u(0.0, 3.0), s(0.2, 1.2);
-    const long n = 80;
-    std::vector<Cand> c;
-    for (long a = 1; a <= n; a++)
-      for (long b = a + 1; b <= n; b += 1 + (a * b + trial) % 9) c.push_back({a, b, s(gen), s(gen)});
-    std::vector<double> liq(n + 1, 0.0);
-    for (long a = 1; a <= n; a++) liq[a] = u(gen);
+    std::vector<double> liq;
+    const std::vector<Cand> c = random_graph(n, trial, gen, liq);
     const Pairs want = sequential(c, liq);
-    std::shuffle(c.begin(), c.end(), gen);
-    std::vector<double> after = liq;
-    int nr = 0;
-    const Pairs got = rounds(c, after, nr);
-    ASSERT_EQ(got, want) << "trial " << trial;
     ASSERT_GT(want.size(), 20u);
     ASSERT_LT(want.size(), c.size());
-    ASSERT_LE(nr, 1000);
-    for (long a = 1; a <= n; a++) ASSERT_GE(after[a], 0.0);
+    for (int P = 1; P <= 4; P++) {
+      const Decomp d = decompose(n, P, gen);
+      std::vector<double> after = liq;
+      const Outcome got = distributed_rounds(c, after, d, Arrange::SORTED, gen);
+      ASSERT_TRUE(got.finished) << "trial " << trial << ", " << P << " ranks";
+      max_rounds = std::max(max_rounds, got.rounds);
+      ASSERT_EQ(got.formed, want) << "trial " << trial << ", " << P << " ranks";
+      ASSERT_EQ(got.formed_hi, want) << "trial " << trial << ", " << P << " ranks";
+      for (long a = 1; a <= n; a++) ASSERT_GE(after[a], 0.0);
+    }
   }
+  std::printf("the most rounds a graph needed: %d\n", max_rounds);
+}
+
+TEST(PaymentRule, TheShuffledArrivalsWouldExposeAnOrderDependentRule)
+{
+  // the same harness with a rule broken on purpose: each atom declares its candidates in
+  // their order of arrival instead of partner-ID order.  On the same graphs it must part
+  // from the sequential rule (other bridges, or candidates left open in a cycle of
+  // declarations), or the test above could not tell a right rule from a wrong one
+  std::mt19937 gen(7);
+  const long n = 80;
+  int other = 0, stuck = 0, trials = 0;
+  for (int trial = 0; trial < 20; trial++) {
+    std::vector<double> liq;
+    const std::vector<Cand> c = random_graph(n, trial, gen, liq);
+    const Pairs want = sequential(c, liq);
+    for (int P = 1; P <= 4; P++) {
+      const Decomp d = decompose(n, P, gen);
+      std::vector<double> after = liq;
+      const Outcome got = distributed_rounds(c, after, d, Arrange::ARRIVAL, gen);
+      stuck += !got.finished;
+      other += got.finished && got.formed != want;
+      trials++;
+    }
+  }
+  EXPECT_GT(other + stuck, trials / 2) << other << " and " << stuck << " of " << trials;
+  EXPECT_GT(other, 0) << "the arrival order changed no outcome, it only stalled rounds";
 }
