@@ -146,6 +146,9 @@ run {nsteps}
         vn = 2 * u
         R = math.sqrt(r1 * r2)
         kap = ct.kappa(0.073, 0.0)
+        # SPEC 1 under overlap (gap <= 0): f_vis = 3/2 pi R^2 eta v_n / delta_0, whatever
+        # the overlap (the gap is not clipped into the denominator)
+        lub_overlap = 1.5 * math.pi * R * R * eta * vn / d0
         n_over = n_single = 0
         for gap, F2, fl_single, nb in rows:
             self.assertEqual(nb, 1.0)
@@ -154,8 +157,16 @@ run {nsteps}
                 expect = -ct.cap_force(gap, 0.073, 0.0, V, r1, r2) + lub
             else:
                 n_over += 1
-                self.assertRel(lub, 1.5 * math.pi * R * R * eta * vn / d0, 1e-14)
-                expect = -kap * R + lub + KN * (-gap) + GN * vn
+                # LAMMPS's lubrication under overlap: the force on atom 2 less the contact
+                # (k_n overlap + gamma_n v_n) and the capillary force kappa R, and single()'s
+                # lubrication output, against the overlap branch of SPEC 1.  The force is
+                # held to 1e-9 of itself, and the contact is most of it: the lubrication
+                # left by the difference is known to 1e-9 |F2|
+                contact = KN * (-gap) + GN * vn
+                self.assertRel(F2 - contact + kap * R, lub_overlap, 1e-9 * abs(F2) / lub_overlap,
+                               f"lubrication in the force at overlap {gap}")
+                self.assertRel(fl_single, lub_overlap, 1e-9, f"single() lubrication at overlap {gap}")
+                expect = -kap * R + lub + contact
             self.assertRel(F2, expect, 1e-9, f"gap {gap}")
             # compute pair/local lists the pair while r is below pair granular's cut-off,
             # 2 max(R) without a cutoff argument; beyond it the pair is not listed
