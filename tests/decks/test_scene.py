@@ -25,7 +25,6 @@ NAGG = 30
 STRAIN = 3.0
 STEADY = 1.0
 SIGMA_P = 140.0
-HAVE_AGG = os.path.exists(os.path.join(SRC, "src", "PAIR_CAPILLARY", "fix_agglomerate.cpp"))
 
 
 def lmp(deck, wd, nprocs=1, extra=()):
@@ -73,9 +72,7 @@ class Scene(ct.DeckTest):
         cls.out["bed"] = lmp("in.bed", cls.wd)
         cls.out["walls"] = lmp("in.walls", cls.wd, nprocs=np2)
         cls.out["probe"] = lmp("in.probe", cls.wd)
-        extra = ["-var", "strain", str(STRAIN), "-var", "ndump", "6"]
-        if HAVE_AGG:
-            extra += ["-var", "track", "1"]
+        extra = ["-var", "strain", str(STRAIN), "-var", "ndump", "6", "-var", "track", "1"]
         cls.out["shear"] = lmp("in.shear", cls.wd, nprocs=np2, extra=extra)
         cls.series = aa.read_series(os.path.join(cls.wd, "series.dat"))
         cls.frames = read_frames(os.path.join(cls.wd, "scene.dump"))
@@ -151,8 +148,6 @@ class Scene(ct.DeckTest):
         self.assertGreater(nr[-1] + nd[-1], 0, "no bridge broke: the shear did nothing")
         liq = s["liq"]
         self.assertLess(np.ptp(liq), 1e-12 * liq[0], "liquid not conserved")
-        if not HAVE_AGG:
-            self.skipTest("fix agglomerate not in this tree: its counters are not checked")
         B0, Bnow, Blost, Bform = s["B0"], s["Bnow"], s["Blost"], s["Bform"]
         Plost, Nwet0 = s["Plost"], s["Nwet0"]
         self.assertTrue(np.all(B0 == B0[0]) and np.all(Nwet0 == Nwet0[0]))
@@ -180,8 +175,6 @@ class Scene(ct.DeckTest):
         # So the run is short and fast (I = 1, strain 0.08: about 600 steps), with weak
         # bridges (surface tension 0.002 N/m) that break early, and the counters are
         # compared while the flows are still the same (M_g within 1e-5 of the 1-rank run)
-        if not HAVE_AGG:
-            self.skipTest("fix agglomerate not in this tree")
         extra = ["-var", "I_target", "1.0", "-var", "strain", "0.08", "-var", "gamma_s", "0.002",
                  "-var", "Mevery", "50",
                  "-var", "ndump", "1", "-var", "track", "1"]
@@ -196,19 +189,27 @@ class Scene(ct.DeckTest):
                 self.assertIn(f"with {npr} MPI tasks", out)
             series[npr] = aa.read_series(os.path.join(wd, "series.dat"))
             shutil.rmtree(wd, ignore_errors=True)
+        self.assert_same_as_serial(series)
+
+    def assert_same_as_serial(self, series):
+        """series: {ranks: read_series of that run}; compares each with the 1-rank run."""
         s1 = series[1]
         # the outputs while every run's flow is still the 1-rank one (M_g within 1e-5):
         # there the counters must be the same, and some bridges must have broken
         same = np.ones(len(s1["Mg"]), dtype=bool)
-        for npr in (2, 4, 8):
+        for npr in series:
             self.assertEqual(len(series[npr]["nbr"]), len(s1["nbr"]))
             same &= np.abs(series[npr]["Mg"] - s1["Mg"]) <= 1e-5 * np.abs(s1["Mg"])
+        # K: the number of leading outputs where every run still follows the 1-rank flow.
+        # K = 0 (the first output already differs) compares nothing: that is a failure
         K = len(same) if same.all() else int(np.argmin(same))
+        self.assertGreater(K, 0, "the first output already differs from the 1-rank run "
+                           f"(M_g: {[series[n]['Mg'][0] for n in sorted(series)]})")
         self.assertGreater(s1["nrupt"][K - 1], 0,
                            f"no bridge broke in the first {K} outputs: the comparison is vacuous")
         exact = [k for k in ("nbr", "nform", "nrupt", "ndrain", "B0", "Bnow", "Blost", "Bform",
                              "Plost", "Nwet0", "Nin") if k in s1]
-        for npr in (2, 4, 8):
+        for npr in sorted(n for n in series if n != 1):
             sn = series[npr]
             for k in exact:
                 self.assertTrue(np.array_equal(s1[k][:K], sn[k][:K]), f"{k} on {npr} ranks")
