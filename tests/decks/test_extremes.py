@@ -1,6 +1,6 @@
 """Stability at the extremes of the parameter space (issue 6, part 3): each case
-runs without NaN or blow-up and keeps the model's invariants, or stops with a clear
-ERROR; and energy conservation of an undamped bridged pair, second order in dt."""
+runs to its end without an ERROR, NaN or blow-up and keeps the model's invariants; and
+energy conservation of an undamped bridged pair, second order in dt."""
 import math
 import os
 import re
@@ -189,43 +189,39 @@ class TimeStep(ct.DeckTest):
         zeta = 0.8 / (2 * math.sqrt(KN * meff))
         return 2 / w0 * (math.sqrt(1 + zeta * zeta) - zeta)
 
-    def collide(self, dt):
+    def collide(self, dt, steps):
+        # a head-on collision at 1 m/s; ct.run fails on any ERROR (Lost atoms included)
         extra = (f"timestep {dt!r}\nfix nve all nve/sphere\nvelocity all set 0 0 0\n"
                  "set atom 1 vx 0.5\nset atom 2 vx -0.5\n"
-                 "thermo 100\nrun 2000\n"
+                 f"thermo 100\nrun {steps}\n"
                  'print "CAP v $(vx[1]:%.17g) $(vx[2]:%.17g) $(x[1]:%.17g) $(x[2]:%.17g)"\n')
-        return self._run(two_atoms(R, R, 1e-6, extra=extra))
+        out, _ = ct.run(two_atoms(R, R, 1e-6, extra=extra))
+        self.assertTrue(finite_numbers(out), out[-1500:])
+        v1, v2, x1, x2 = ct.values(out, "v")[0]
+        self.assertLess(abs(v1 + v2), 1e-12, "momentum")
+        return out, v1, v2
 
-    # The ERROR an unstable collision may end in: the pair flies apart and leaves the
-    # fixed box, which LAMMPS reports as lost atoms.  Any other ERROR fails the test.
-    UNSTABLE = r"ERROR: Lost atoms: original 2 current [01]"
-
-    def _run(self, deck):
-        # either a complete run with finite numbers or the expected clean ERROR
-        try:
-            out, _ = ct.run(deck)
-            return out
-        except AssertionError as e:
-            msg = str(e)
-            self.assertRegex(msg, self.UNSTABLE)
-            self.assertNotRegex(msg, r"Segmentation|signal \d+|core dumped")
-            return msg
-
+    # Each case must run clean, with finite numbers.  Above the critical step velocity
+    # Verlet amplifies the contact's oscillation: at 3 times it the pair leaves the
+    # contact far faster than it came, and would leave the 2 cm box after some 1300 steps
+    # (LAMMPS's ERROR "Lost atoms": a failure of the scenario, not what is tested here),
+    # so that case runs 300 steps, well past the contact (the gap closes in one step)
     def test_warning_gives_the_critical_step(self):
         dtc = self.crit()
-        for factor in (1.02, 3.0):
+        for factor, steps in ((1.02, 2000), (3.0, 300)):
             with self.subTest(factor=factor):
-                out = self.collide(factor * dtc)
+                out, v1, v2 = self.collide(factor * dtc, steps)
                 m = re.search(r"timestep (\S+) exceeds the critical step (\S+) of the contact", out)
                 self.assertIsNotNone(m, out[-1500:])
                 self.assertRel(float(m.group(2)), dtc, 1e-5)
-                if "ERROR" not in out:
-                    self.assertTrue(finite_numbers(out))
+                if factor > 2:
+                    # the instability the warning is about: a damped contact (restitution
+                    # 0.05 at this damping) that returns more than 10 times the kinetic
+                    # energy it was given
+                    self.assertGreater(abs(v1), 0.5 * 10 ** 0.5, "no energy gained at 3 times the step")
         # below the estimate: no warning, and the collision conserves momentum
-        out = self.collide(0.5 * dtc)
+        out, v1, v2 = self.collide(0.5 * dtc, 2000)
         self.assertNotIn("exceeds the critical step", out)
-        v1, v2, x1, x2 = ct.values(out, "v")[0]
-        self.assertLess(abs(v1 + v2), 1e-12)
 
 
 class Energy(ct.DeckTest):
