@@ -151,30 +151,50 @@ fix nve all nve/sphere
 
     def test_single_reports_the_bridge_terms(self):
         # pair/local p11 p12 p13 (after gran/hooke/history's 10 outputs) against the
-        # bridge compute at the same step: every bridged pair that pair/local lists
-        # (those in contact) carries the compute's capillary force, lubrication, volume
+        # bridge compute at the same step, pair by pair: property/local patom1 patom2
+        # walks the same neighbour list with the same filter (both are occasional copies
+        # of the pair's list, cut at the pair cut-off), so in one dump local its rows name
+        # the atoms of pair/local's rows; the gap of each bridge (dist less the two radii)
+        # checks that the rows are matched
         body = (BRIDGES.replace("1000000", "1") +
                 "compute pl all pair/local dist p11 p12 p13\n"
-                "dump p all local 1 pairs.dump index c_pl[1] c_pl[2] c_pl[3] c_pl[4]\n"
-                "dump_modify p format float %.17g\nrun 0\n")
+                "compute pp all property/local patom1 patom2\n"
+                "dump p all local 1 pairs.dump index c_pp[1] c_pp[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4]\n"
+                "dump_modify p format float %.17g\nrun 0\n"
+                "write_dump all custom radii.dump id radius modify format float %.17g\n")
         _, w = run(HOOKE_CAP, body, a=1.1e-3)
         br = read_bridges(os.path.join(w, "bridges.dump"), 0)
+        _, radii = ct.read_dump(os.path.join(w, "radii.dump"))
         with open(os.path.join(w, "pairs.dump")) as f:
             pl = [l.split() for l in f.read().split("ITEM: ENTRIES")[1].splitlines()[1:] if l.strip()]
         checked = dry = 0
+        listed = set()
         for a in pl:
-            fc, fl, vol = float(a[2]), float(a[3]), float(a[4])
+            i, j = int(float(a[1])), int(float(a[2]))
+            dist, fc, fl, vol = (float(x) for x in a[3:7])
+            key = (min(i, j), max(i, j))
+            self.assertNotIn(key, listed, f"pair {key} listed twice")
+            listed.add(key)
             if vol == 0.0:
+                self.assertNotIn(key, br, f"pair/local says {key} is dry, the bridge compute lists it")
                 self.assertEqual((fc, fl), (0.0, 0.0))
                 dry += 1
                 continue
-            match = [v for v in br.values() if abs(v[2] + fc) <= 1e-12 * v[2]]
-            self.assertTrue(match, f"pair/local row {a} has no bridge of the same force")
-            self.assertEqual(match[0][1], vol)
-            self.assertAlmostEqual(match[0][3], fl, delta=1e-12 * max(abs(fl), match[0][2]))
+            self.assertIn(key, br, f"pair/local row {a}: no bridge between these atoms")
+            gap, bvol, bcap, blub = br[key]
+            self.assertAlmostEqual(gap, dist - radii[i][0] - radii[j][0], delta=1e-12 * tcl.DMIN,
+                                   msg=f"gap of {key}: the rows are not matched")
+            self.assertEqual(bvol, vol, f"volume of {key}")
+            self.assertRel(-fc, bcap, 1e-12, f"capillary force of {key}")
+            self.assertAlmostEqual(blub, fl, delta=1e-12 * max(abs(fl), bcap), msg=f"lubrication of {key}")
             checked += 1
         self.assertGreater(checked, 20)
         self.assertGreater(dry, 0, "every listed pair is bridged: the zero case is not tested")
+        # and every bridge in contact (within the pair cut-off and the list) is listed
+        touching = [p for p, v in br.items() if v[0] < 0]
+        self.assertGreater(len(touching), 10)
+        for p in touching:
+            self.assertIn(p, listed, f"bridge {p} in contact, not listed by pair/local")
 
 
 class Example(ct.DeckTest):
