@@ -31,9 +31,12 @@ file(GLOB _decktests ${CMAKE_CURRENT_SOURCE_DIR}/decks/test_*.py)
 foreach(_t ${_decktests})
   get_filename_component(_name ${_t} NAME_WE)
   string(REGEX REPLACE "^test_" "" _short ${_name})
-  add_test(NAME deck.${_short} COMMAND ${CAP_PYTHON} -m unittest -v ${_name}
+  # run_module.py exits 77 when a test of the module skipped (ctest: "Skipped", not
+  # "Passed"); with CAPILLARY_REQUIRE=1 an unlisted skip fails (tests/expected-skips.txt)
+  add_test(NAME deck.${_short} COMMAND ${CAP_PYTHON} run_module.py ${_name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/decks)
-  set_tests_properties(deck.${_short} PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 1200)
+  set_tests_properties(deck.${_short} PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 1200
+                       SKIP_RETURN_CODE 77)
 endforeach()
 if(CAPILLARY_COMPILED_IN_LMP)
   set_tests_properties(deck.compiled_in PROPERTIES ENVIRONMENT
