@@ -44,7 +44,8 @@ bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 
 BridgeEngine::BridgeEngine(LAMMPS *lmp, Pair *p, const std::string &style) :
     Pointers(lmp), owner(p), style_name(style), ntypes(0), maxbridge(DEFAULT_MAXBRIDGE),
-    liquid_index(-1), liquid_active(0), need_setup(1), fix_final(0), fixb(nullptr),
+    formation(1), initial_mode(INITIAL_ONCE), liquid_index(-1), liquid_active(0),
+    need_setup(1), fix_final(0), any_wet(0), fixb(nullptr),
     cutmax_seen(0.0), rmax_all(0.0), map_stamp(-1), links_dirty(1), links_dt(-1.0),
     recompute_constants(0), initial_pass(0), max_rounds(0), rounds_warned(0),
     missing_partner(0), nonfinite({0, 0})
@@ -101,20 +102,63 @@ double BridgeEngine::strict_number(const char *s, const char *cmd, const char *w
 }
 
 /* ----------------------------------------------------------------------
-   pair_style ... maxbridge N
+   pair_style ... [maxbridge N] [formation contact|none] [initial yes|no]
 ------------------------------------------------------------------------- */
 
 int BridgeEngine::settings_keyword(int narg, char **arg, int &iarg)
 {
-  if (strcmp(arg[iarg], "maxbridge") != 0) return 0;
+  const std::string kw = arg[iarg];
+  if (kw != "maxbridge" && kw != "formation" && kw != "initial") return 0;
   if (iarg + 2 > narg)
-    error->all(FLERR, "Illegal pair_style {} command: maxbridge needs a value", style_name);
-  maxbridge = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-  if (maxbridge < 1 || maxbridge > 1000)
-    error->all(FLERR, "Illegal pair_style {} command: maxbridge {} must be between 1 and 1000",
-               style_name, arg[iarg + 1]);
+    error->all(FLERR, "Illegal pair_style {} command: {} needs a value", style_name, kw);
+  const std::string val = arg[iarg + 1];
+  if (kw == "maxbridge") {
+    maxbridge = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+    if (maxbridge < 1 || maxbridge > 1000)
+      error->all(FLERR, "Illegal pair_style {} command: maxbridge {} must be between 1 and 1000",
+                 style_name, val);
+  } else if (kw == "formation") {
+    if (val == "contact") formation = 1;
+    else if (val == "none") formation = 0;
+    else
+      error->all(FLERR, "Illegal pair_style {} command: formation {} is not 'contact' or 'none'",
+                 style_name, val);
+  } else {
+    // given again between runs, 'initial yes' asks for a distribution at the next run
+    if (val == "yes") initial_mode = INITIAL_NEXT;
+    else if (val == "no") initial_mode = INITIAL_NEVER;
+    else
+      error->all(FLERR, "Illegal pair_style {} command: initial {} is not 'yes' or 'no'",
+                 style_name, val);
+  }
   iarg += 2;
   return 1;
+}
+
+/* ----------------------------------------------------------------------
+   restart: the engine's pair_style settings.  Files before the formation
+   and initial keywords hold maxbridge alone (> 0); this layout starts with
+   -1, then maxbridge, formation, initial mode.
+------------------------------------------------------------------------- */
+
+void BridgeEngine::write_settings(FILE *fp)
+{
+  const int list[4] = {-1, maxbridge, formation, initial_mode};
+  fwrite(list, sizeof(int), 4, fp);
+}
+
+void BridgeEngine::read_settings(FILE *fp)
+{
+  int list[4] = {0, DEFAULT_MAXBRIDGE, 1, INITIAL_ONCE};
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &list[0], sizeof(int), 1, fp, nullptr, error);
+    if (list[0] < 0) utils::sfread(FLERR, &list[1], sizeof(int), 3, fp, nullptr, error);
+    else list[1] = list[0];
+  }
+  MPI_Bcast(list, 4, MPI_INT, 0, world);
+  maxbridge = list[1];
+  formation = list[2];
+  initial_mode = list[3];
 }
 
 /* ----------------------------------------------------------------------
@@ -418,7 +462,9 @@ void BridgeEngine::check_reach(double reach, int i, int j)
   if (!std::isfinite(reach))
     error->all(FLERR, "pair {}: the bridge reach of types {} {} is not finite (bridge volume "
                "{})", style_name, i, j, c.vbridge);
-  for (int d = 0; d < 3; d++) {
+  // in 2D (dimension 2) the atoms lie in the x-y plane: z takes no part
+  const int ndim = domain->dimension;
+  for (int d = 0; d < ndim; d++) {
     if (domain->periodicity[d] && 2.0 * (reach + skin) > prd[d])
       error->all(FLERR, "pair {}: the bridge reach {:.6g} (types {} {}: 2 R_max + d_rupt, "
                  "d_rupt = {:.6g} for bridge volume {:.6g}) plus the skin {:.6g} is more than "
@@ -426,7 +472,7 @@ void BridgeEngine::check_reach(double reach, int i, int j)
                  "images of its partner; use a longer box or a smaller volume", style_name,
                  reach, i, j, c.drupt, c.vbridge, skin, prd[d], dim[d]);
   }
-  const double lmax = MAX(prd[0], MAX(prd[1], prd[2]));
+  const double lmax = MAX(prd[0], MAX(prd[1], ndim == 3 ? prd[2] : 0.0));
   if (reach > lmax)
     error->all(FLERR, "pair {}: the bridge reach {:.6g} (types {} {}: d_rupt = {:.6g} for "
                "bridge volume {:.6g}) is longer than the box ({:.6g} x {:.6g} x {:.6g}): every "
@@ -459,7 +505,7 @@ void BridgeEngine::init_one(int i, int j, double cutoff, const std::string &cuto
   cutmax_seen = MAX(cutmax_seen, cutoff);
   if (i == atom->ntypes && j == atom->ntypes) {
     const char *dim = "xyz";
-    for (int d = 0; d < 3; d++)
+    for (int d = 0; d < domain->dimension; d++)
       if (domain->periodicity[d] && 2.0 * (cutmax_seen + neighbor->skin) > domain->prd[d])
         error->all(FLERR, "pair {}: the pair cut-off {:.6g} plus the skin {:.6g} is more than "
                    "half the periodic box length {:.6g} in {}{}", style_name, cutmax_seen,
@@ -637,13 +683,17 @@ void BridgeEngine::compute(NeighList *list, int **touch)
 {
   if (!liquid_active) return;
   if (need_setup) setup_liquid();
-  if (!liquid_active) return;
   fixb->comm_steps++;
   if (neighbor->lastcall != map_stamp) rebuild();
   else if (links_dirty || recompute_constants || update->dt != links_dt) build_links();
+  // nothing wet or bridged anywhere: no event can happen before the next re-neighbouring
+  // (atoms inserted wet by fix pour/deposit arrive with one), so a deck whose liquid is
+  // still to come costs one reduction per re-neighbouring
+  if (!any_wet) return;
   const int nold = (int) links.size();
   bridge_pass();
-  find_candidates(list, touch);
+  if (formation) find_candidates(list, touch);
+  else cand.clear();
   resolve_events();
   // after the events: the deferred links and the new bridges, with this step's counts
   for (int k : deferred) {
@@ -672,7 +722,6 @@ void BridgeEngine::setup_liquid()
   fixb->comm_steps = 0;
   const double *liq = atom->dvector[liquid_index];
   const int nlocal = atom->nlocal;
-  int wet = 0;
   double sum = 0.0;    // total free liquid, checked below
   tagint bad = MAXTAGINT, badall;
   double badval = 0.0;
@@ -681,7 +730,6 @@ void BridgeEngine::setup_liquid()
       bad = atom->tag[i];
       badval = liq[i];
     }
-    if (liq[i] > 0.0 || fixb->nbridge[i] > 0) wet = 1;
     sum += liq[i];
   }
   MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
@@ -698,26 +746,29 @@ void BridgeEngine::setup_liquid()
   if (!std::isfinite(sumall))
     error->all(FLERR, "pair {}: the sum of d_liquid over all atoms is not finite ({}); the "
                "free liquid of some atoms is far too large", style_name, sumall);
-  int anywet;
-  MPI_Allreduce(&wet, &anywet, 1, MPI_INT, MPI_MAX, world);
-  if (!anywet) {
-    // dry deck: the liquid model costs nothing for the rest of this run
-    liquid_active = 0;
-    return;
-  }
+  // the model is on from the first step even with no wet atom yet: wet atoms that
+  // arrive later (fix pour or deposit with fix capillary/wet) form bridges on contact
   follow_renumbering();
   rebuild();
   fill_shares();
-  if (!fixb->initialised) {
+  // the initial distribution: once, at the set-up of the first run (among the atoms wet
+  // then, none if none is), or at this run's if 'initial yes' was given again
+  const int distribute = (initial_mode == INITIAL_NEXT) ||
+      (initial_mode == INITIAL_ONCE && !fixb->initialised);
+  if (distribute && any_wet) {
     const double t0 = MPI_Wtime();
     const bigint before = fixb->nformed;
     initial_bridges();
-    fixb->initialised = 1;
     if (comm->me == 0)
       utils::logmesg(lmp, "pair {}: {} initial bridges between wet atoms, found in {:.3g} s "
                      "({} rounds of the payment rule)\n",
                      style_name, fixb->nformed - before, MPI_Wtime() - t0, max_rounds);
+  } else if (distribute && comm->me == 0) {
+    utils::logmesg(lmp, "pair {}: no wet atom at the set-up of this run: no initial bridges; "
+                   "bridges form on contact\n", style_name);
   }
+  fixb->initialised = 1;
+  if (initial_mode == INITIAL_NEXT) initial_mode = INITIAL_ONCE;
   fixb->sync_carried();
 }
 
@@ -742,12 +793,17 @@ void BridgeEngine::ensure_map()
 
 void BridgeEngine::build_map()
 {
-  const int nall = atom->nlocal + atom->nghost;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const double *liq = atom->dvector[liquid_index];
   const tagint *tag = atom->tag;
-  int n = 0;
+  int n = 0, mine = 0;
   for (int i = 0; i < nall; i++)
-    if (liq[i] > 0.0 || fixb->nbridge[i] > 0) n++;
+    if (liq[i] > 0.0 || fixb->nbridge[i] > 0) {
+      n++;
+      if (i < nlocal) mine = 1;
+    }
+  MPI_Allreduce(&mine, &any_wet, 1, MPI_INT, MPI_MAX, world);
+  fixb->comm_bytes += (double) sizeof(int);
   tagmap.reset(nall, n);
   // from the top, so that each ID's chain starts at its lowest index (the owned atom)
   for (int i = nall - 1; i >= 0; i--)

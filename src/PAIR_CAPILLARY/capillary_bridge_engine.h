@@ -61,8 +61,13 @@ class BridgeEngine : protected Pointers {
   const std::string &style() const { return style_name; }
 
   // ---- input (called by the pair style) ----
-  // pair_style keyword maxbridge N at arg[iarg]: consumes it and returns 1
+  // pair_style keywords at arg[iarg] (maxbridge N, formation contact|none, initial
+  // yes|no): consumes one and returns 1, else returns 0.  A keyword not given keeps its
+  // value when pair_style is given again.
   int settings_keyword(int narg, char **arg, int &iarg);
+  // restart: the engine's pair_style settings (maxbridge, formation, initial)
+  void write_settings(FILE *);
+  void read_settings(FILE *);
   // pair_coeff: parses and stores the liquid keywords, returns the other words
   // (the two type arguments first) for the parent style's coeff()
   std::vector<char *> coeff(int narg, char **arg);
@@ -80,8 +85,6 @@ class BridgeEngine : protected Pointers {
   // reads the lines written by write_coeff_history() and gives each, split into words,
   // to the pair style's coeff()
   void replay_coeff_history(FILE *, const std::function<void(int, char **)> &coeff);
-  int maxbridge_setting() const { return maxbridge; }
-  void set_maxbridge(int n) { maxbridge = n; }
 
   // ---- the force call (after the parent's compute) ----
   // touch: the parent's contact flags of list (FixNeighHistory::firstflag, set for every
@@ -117,8 +120,14 @@ class BridgeEngine : protected Pointers {
   void allocate_coeffs();
 
   int maxbridge;
+  int formation;    // 1: new bridges form on contact (default); 0: only the initial ones
+  // the initial distribution: once, at the set-up of the first run (ONCE, the default);
+  // at the set-up of the next run, even if made before ('initial yes' given again); never
+  enum { INITIAL_ONCE = 0, INITIAL_NEXT = 1, INITIAL_NEVER = 2 };
+  int initial_mode;
   std::vector<std::string> coeff_history;
   int liquid_index, liquid_active, need_setup, fix_final;
+  int any_wet;    // some atom anywhere was wet or bridged at the last re-neighbouring
   FixCapillaryBridge *fixb;
   double cutmax_seen;
   double rmax_all;                  // largest radius of any type (init)

@@ -42,7 +42,7 @@ PairGranHookeHistoryCapillary::~PairGranHookeHistoryCapillary()
 
 /* ----------------------------------------------------------------------
    pair_style gran/hooke/history/capillary Kn Kt gamma_n gamma_t xmu dampflag
-   [limit_damping] [maxbridge N]
+   [limit_damping] [maxbridge N] [formation contact|none] [initial yes|no]
 ------------------------------------------------------------------------- */
 
 void PairGranHookeHistoryCapillary::settings(int narg, char **arg)
@@ -55,7 +55,8 @@ void PairGranHookeHistoryCapillary::settings(int narg, char **arg)
   }
   if (pass.size() != 6 && pass.size() != 7)
     error->all(FLERR, "Illegal pair_style {} command: expected Kn Kt gamma_n gamma_t xmu "
-               "dampflag [limit_damping] [maxbridge N], got {} value(s)", STYLE, pass.size());
+               "dampflag [limit_damping] [maxbridge N] [formation contact|none] "
+               "[initial yes|no], got {} value(s)", STYLE, pass.size());
   PairGranHookeHistory::settings((int) pass.size(), pass.data());
 }
 
@@ -136,18 +137,14 @@ double PairGranHookeHistoryCapillary::single(int i, int j, int itype, int jtype,
 void PairGranHookeHistoryCapillary::write_restart(FILE *fp)
 {
   PairGranHookeHistory::write_restart(fp);
-  int maxbridge = engine->maxbridge_setting();
-  fwrite(&maxbridge, sizeof(int), 1, fp);
+  engine->write_settings(fp);
   engine->write_coeff_history(fp);
 }
 
 void PairGranHookeHistoryCapillary::read_restart(FILE *fp)
 {
   PairGranHookeHistory::read_restart(fp);
-  int maxbridge = 0;
-  if (comm->me == 0) utils::sfread(FLERR, &maxbridge, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&maxbridge, 1, MPI_INT, 0, world);
-  engine->set_maxbridge(maxbridge);
+  engine->read_settings(fp);
   engine->replay_coeff_history(fp, [this](int narg, char **arg) { coeff(narg, arg); });
 }
 

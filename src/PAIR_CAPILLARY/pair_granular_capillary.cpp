@@ -39,7 +39,8 @@ PairGranularCapillary::~PairGranularCapillary()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style granular/capillary [cutoff] [maxbridge N]
+   pair_style granular/capillary [cutoff] [maxbridge N] [formation contact|none]
+   [initial yes|no]
 ------------------------------------------------------------------------- */
 
 void PairGranularCapillary::settings(int narg, char **arg)
@@ -161,23 +162,18 @@ double PairGranularCapillary::single(int i, int j, int itype, int jtype, double 
 
 void PairGranularCapillary::write_restart_settings(FILE *fp)
 {
-  int maxbridge = engine->maxbridge_setting();
+  engine->write_settings(fp);
   int n = (int) cutoff_arg.size();
-  fwrite(&maxbridge, sizeof(int), 1, fp);
   fwrite(&n, sizeof(int), 1, fp);
   if (n) fwrite(cutoff_arg.data(), 1, n, fp);
 }
 
 void PairGranularCapillary::read_restart_settings(FILE *fp)
 {
-  int n = 0, maxbridge = 0;
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &maxbridge, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &n, sizeof(int), 1, fp, nullptr, error);
-  }
-  MPI_Bcast(&maxbridge, 1, MPI_INT, 0, world);
+  engine->read_settings(fp);
+  int n = 0;
+  if (comm->me == 0) utils::sfread(FLERR, &n, sizeof(int), 1, fp, nullptr, error);
   MPI_Bcast(&n, 1, MPI_INT, 0, world);
-  engine->set_maxbridge(maxbridge);
   std::vector<char> s(n + 1, '\0');
   if (comm->me == 0 && n) utils::sfread(FLERR, s.data(), 1, n, fp, nullptr, error);
   MPI_Bcast(s.data(), n + 1, MPI_CHAR, 0, world);

@@ -397,18 +397,26 @@ class PouredSpheres(ct.DeckTest):
 
 
 class WetPourExample(ct.DeckTest):
-    """examples/wet-pour/in.pour runs and prints a balance that holds."""
+    """examples/wet-pour/in.pour (a pour into an empty container) runs, its wet spheres
+    bridge on contact during the pour, and it prints a balance that holds."""
 
     def test_example(self):
         src = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
         deck = open(os.path.join(src, "examples", "wet-pour", "in.pour")).read()
         load = "variable load index 0\n" if ct.NO_PLUGIN else f"variable plugin index {ct.PLUGIN}\n"
         out, _ = ct.run(load + deck)
+        m = re.search(r"^poured into the empty box: (\d+) wet and (\d+) dry spheres, (\d+) "
+                      r"bridges \((\d+) formed on contact\)$", out, re.M)
+        self.assertIsNotNone(m, out[-2000:])
+        self.assertGreater(int(m.group(4)), 0, "no bridge formed during the pour")
         m = re.search(r"^liquid balance: .* (\S+) = initial (\S+) \+ added (\S+)$", out, re.M)
         self.assertIsNotNone(m, out[-2000:])
         tot, tot0, added = (float(x) for x in m.groups())
-        self.assertRel(added, 8 * 3e-11, 1e-14)
-        self.assertRel(tot, tot0 + added, 1e-13)
+        self.assertEqual(tot0, 0.0)
+        nwet = added / 3e-11
+        self.assertAlmostEqual(nwet, round(nwet), delta=1e-9, msg="added liquid is 3e-11 per wet sphere")
+        self.assertGreaterEqual(round(nwet), 20)
+        self.assertRel(tot, added, 1e-13)
 
 
 class DepositAndReplicate(ct.DeckTest):

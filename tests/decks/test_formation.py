@@ -1,0 +1,172 @@
+"""The pair_style keywords that say when bridges form (issues 22 and 23):
+
+- ``formation contact|none``: new bridges on contact after the start (default) or never
+  (the study's reading: its bridges are activated once, between the neighbours inside the
+  probe).  With none the bridge count never rises, the liquid balance holds, and restart
+  and MPI keep the choice.
+- ``initial yes|no``: the initial distribution is made once, at the set-up of the first
+  run (among the atoms wet then), or never; ``initial yes`` given again between runs asks
+  for one at the next run."""
+import os
+import unittest
+
+import captest as ct
+import test_cloud as tc
+
+V = tc.V
+SERIES = (tc.STATS + 'fix pr all print 25 "CAP t $(step) ${nb} ${nf} ${nr} $(v_tot:%.17g)" '
+          'screen yes\n')
+
+
+def with_keywords(deck, kw):
+    """The cloud deck with pair_style keywords kw."""
+    out = deck.replace("pair_style granular/capillary\n", f"pair_style granular/capillary {kw}\n")
+    assert out != deck
+    return out
+
+
+def touching_pairs(data):
+    """Pairs of the cloud's data file that overlap (periodic box, minimum image): the
+    bridges that form on contact at the first step when every atom can pay."""
+    lines = data.splitlines()
+    box = [float(l.split()[1]) for l in lines if l.endswith(("xhi", "yhi", "zhi"))]
+    k = lines.index("Atoms # sphere") + 2
+    atoms = []
+    while k < len(lines) and lines[k].strip():
+        w = lines[k].split()
+        atoms.append((float(w[2]), [float(x) for x in w[4:7]]))
+        k += 1
+    n = 0
+    for a in range(len(atoms)):
+        for b in range(a + 1, len(atoms)):
+            d = [atoms[a][1][c] - atoms[b][1][c] for c in range(3)]
+            d = [x - box[c] * round(x / box[c]) for c, x in enumerate(d)]
+            if sum(x * x for x in d) < (0.5 * (atoms[a][0] + atoms[b][0])) ** 2:
+                n += 1
+    return n
+
+
+def run(deck, nprocs=1, workdir=None):
+    return ct.run(deck, nprocs=nprocs, workdir=workdir,
+                  extra_files={"cloud.data": tc.cloud_data()})
+
+
+class Formation(ct.DeckTest):
+
+    def test_none_never_forms(self):
+        body = SERIES + "run 1500\n"
+        on, _ = run(tc.cloud(body=body))
+        off, _ = run(with_keywords(tc.cloud(body=body), "formation none"))
+        rows_on, rows_off = ct.values(on, "t"), ct.values(off, "t")
+        # the same initial distribution either way
+        self.assertEqual(rows_on[0][1:3], rows_off[0][1:3])
+        self.assertGreater(rows_off[0][1], 50)
+        # with contact the colliding cloud forms bridges later (the contrast that makes
+        # the test able to fail) ...
+        self.assertGreater(rows_on[-1][2], rows_on[0][2], "no later formation: test vacuous")
+        # ... with none, never: the count only falls, the formed counter is the initial one
+        self.assertGreater(rows_off[-1][3], 0, "no rupture: the count could not fall")
+        for a, b in zip(rows_off, rows_off[1:]):
+            self.assertLessEqual(b[1], a[1], f"bridge count rose at step {b[0]}")
+            self.assertEqual(b[2], rows_off[0][2], f"a bridge formed at step {b[0]}")
+        for r in rows_off:
+            self.assertRel(r[4], 100 * 4 * V, 1e-13, "liquid balance")
+
+    def test_none_serial_equals_mpi(self):
+        deck = with_keywords(tc.cloud(body=tc.MPI_BODY), "formation none")
+        ref, w1 = run(deck)
+        s1 = ct.values(ref, "s")[0]
+        self.assertGreater(s1[4], 0, "no rupture: test vacuous")
+        for npr in (2, 4):
+            with self.subTest(nprocs=npr):
+                out, wn = run(deck, nprocs=npr)
+                tc.assert_same_as_serial(self, s1, w1, out, wn, f"{npr} ranks, formation none")
+
+    def test_none_kept_by_restart(self):
+        # N steps, restart (pair_style not given again), N steps: the restarted run forms
+        # nothing and continues exactly like the run in one go
+        n = 400
+        pr = 'print "CAP s ${nb} ${nf} ${nr} $(v_tot:%.17g)"\n'
+        one, _ = run(with_keywords(tc.cloud(body=tc.STATS + f"run {n}\nrun 0\nrun {n}\n" + pr),
+                                   "formation none"))
+        first, wd = run(with_keywords(tc.cloud(body=tc.STATS + f"run {n}\nwrite_restart h.restart\n"
+                                               + pr), "formation none"))
+        deck2 = ct.header() + f"""
+read_restart h.restart
+comm_modify vel yes
+fix liq all property/atom d_liquid ghost yes
+neighbor {0.4 * tc.DMIN} bin
+neigh_modify every 1 delay 0 check yes
+timestep 5e-7
+fix nve all nve/sphere
+""" + tc.STATS + f"run 0\nrun {n}\n" + pr
+        second, _ = ct.run(deck2, workdir=wd)
+        a, h, b = ct.values(one, "s")[0], ct.values(first, "s")[0], ct.values(second, "s")[0]
+        self.assertEqual(b[1], h[1], "a bridge formed after the restart")
+        self.assertEqual(a[:3], b[:3])
+        self.assertRel(a[3], b[3], 1e-13)
+        # and the default, contact, is what a restart without the keyword keeps
+        first_c, wdc = run(tc.cloud(body=tc.STATS + f"run {n}\nwrite_restart h.restart\n" + pr))
+        second_c, _ = ct.run(deck2, workdir=wdc)
+        self.assertGreater(ct.values(second_c, "s")[0][1], ct.values(first_c, "s")[0][1])
+
+    def test_bad_values(self):
+        for kw, msg in (("formation sometimes", "formation sometimes is not 'contact' or 'none'"),
+                        ("initial maybe", "initial maybe is not 'yes' or 'no'"),
+                        ("formation", "formation needs a value")):
+            with self.subTest(kw=kw):
+                out, _ = ct.run(with_keywords(tc.cloud(body="run 0\n"), kw), expect_error=True,
+                                extra_files={"cloud.data": tc.cloud_data()})
+                self.assertIn("ERROR", out)
+                self.assertIn(msg, out)
+
+
+class Initial(ct.DeckTest):
+
+    def test_no_initial(self):
+        # no initial distribution: the first step forms only the bridges of the pairs
+        # that touch (on contact), all of them, since every atom can pay
+        ntouch = touching_pairs(tc.cloud_data())
+        self.assertGreater(ntouch, 0, "no touching pair: the test says little")
+        body = tc.STATS + 'run 0\nprint "CAP n ${nb} ${nf}"\n'
+        out, _ = run(with_keywords(tc.cloud(body=body), "initial no"))
+        self.assertEqual(ct.values(out, "n")[0], [ntouch, ntouch])
+        out, _ = run(with_keywords(tc.cloud(body=body), "initial no formation none"))
+        self.assertEqual(ct.values(out, "n")[0], [0.0, 0.0])
+        ref, _ = run(tc.cloud(body=body))
+        self.assertGreater(ct.values(ref, "n")[0][0], 5 * ntouch)
+
+    def test_first_run_dry_then_asked_for(self):
+        # the first run has no wet atom: it makes no initial distribution, and wetting the
+        # atoms afterwards does not make one either; 'initial yes' given again does, the
+        # same as a deck whose first run is wet
+        ref, _ = run(tc.cloud(body=tc.STATS + 'run 0\nprint "CAP n ${nb} ${nf}"\n'))
+        n_ref = ct.values(ref, "n")[0]
+        deck = tc.cloud(liquid=0.0, body=tc.STATS + f"""
+run 0
+print "CAP a ${{nb}} ${{nf}}"
+set type 1 d_liquid {4 * V}
+run 0
+print "CAP b ${{nb}} ${{nf}}"
+pair_style granular/capillary initial yes
+run 0
+print "CAP c ${{nb}} ${{nf}} $(v_tot:%.17g)"
+run 0
+print "CAP d ${{nb}} ${{nf}}"
+""")
+        out, _ = run(deck)
+        self.assertIn("no wet atom at the set-up of this run", out)
+        self.assertEqual(ct.values(out, "a")[0], [0.0, 0.0])
+        # wetted afterwards: only the touching pairs bridge, on contact
+        ntouch = touching_pairs(tc.cloud_data())
+        self.assertEqual(ct.values(out, "b")[0], [ntouch, ntouch])
+        c = ct.values(out, "c")[0]
+        # the touching pairs are bridged already; the distribution adds the rest
+        self.assertEqual(c[:2], n_ref)
+        self.assertRel(c[2], 100 * 4 * V, 1e-13)
+        # asked for once: the run after it makes none again
+        self.assertEqual(ct.values(out, "d")[0], n_ref)
+
+
+if __name__ == "__main__":
+    unittest.main()
