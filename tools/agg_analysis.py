@@ -1,7 +1,8 @@
 """Analysis of one agglomerate-shear run (examples/agglomerate-shear/in.shear output).
 
 Reusable pieces for a sweep analysis (import tools/agg_analysis.py):
-  read_series(path)          -> dict column -> numpy array (fix ave/time file, 'v_' dropped)
+  read_series(path)          -> dict column -> numpy array (fix ave/time file, 'v_' dropped),
+                                with the readings of M_b and M_g (below) as columns
   read_profiles(path)        -> list of (step, table) from fix ave/chunk (table: z, n, vx)
   linfit(x, y)               -> Fit(slope, intercept, slope_err, intercept_err, r2, n)
   steady(series, start)      -> boolean mask of the steady part (strain >= start)
@@ -15,7 +16,19 @@ Conventions (see examples/agglomerate-shear/README.md):
   steady part; its error is the standard error of the slope (residual scatter, samples
   treated as independent: a lower bound when M moves in steps, as M_e does).
 
+Readings (doc/fix_agglomerate.rst; "Mb" and "Mg" of a series read here are the chosen ones,
+which every fit and figure uses; K_b and K_g of the other readings are fitted beside them):
+  M_b  Mb_initial  initial bonds lost (the default: the study's Eq. 14 as read there)
+       Mb_every    every bond loss, re-formed bonds again (f_agg[8] of series written
+                   before the readings existed: the fallback when a series has no
+                   Mb_initial, so that older results are reproduced)
+       Mb_net      (N_b,0 - N_b) / N_b,0 (from the B0 and Bnow columns in older series)
+  M_g  Mg_D        ln(l / D), D the current mean diameter (the default)
+       Mg_D0       ln(l / D0), D0 the mean diameter at the first analysis (from the l and
+                   D columns, 6 digits, in older series)
+
 Command line:  /usr/bin/python3 tools/agg_analysis.py OUTDIR [--steady 1.0] [--no-plots]
+                   [--mb initial|every|net] [--mg D|D0]
 writes OUTDIR/summary.txt, OUTDIR/profile.png, OUTDIR/measures.png.
 """
 import argparse
@@ -28,10 +41,56 @@ import numpy as np
 
 Fit = namedtuple("Fit", "slope intercept slope_err intercept_err r2 n")
 
+MB_READINGS = ("initial", "every", "net")
+MG_READINGS = ("D", "D0")
+# the readings read_series puts in "Mb" and "Mg" (the command-line tools set them)
+MB = "initial"
+MG = "D"
 
-def read_series(path):
+
+def add_readings(s):
+    """Every reading of M_b and M_g the series holds or allows, as columns Mb_<reading>,
+    Mg_<reading> (module docstring)."""
+    if "Mb" in s and "Mb_every" not in s:
+        s["Mb_every"] = s["Mb"].copy()    # before the readings, f_agg[8] counted every loss
+    if "Mb_net" not in s and "B0" in s and "Bnow" in s:
+        b0 = s["B0"]
+        s["Mb_net"] = np.where(b0 > 0, (b0 - s["Bnow"]) / np.where(b0 > 0, b0, 1), 0.0)
+    if "Mb_initial" in s and np.any(s["Mb_initial"] < 0):
+        del s["Mb_initial"]               # -1: unknown (continued from an older restart)
+    if "Mg" in s and "Mg_D" not in s:
+        s["Mg_D"] = s["Mg"].copy()
+    if "Mg_D0" not in s and "ell" in s and "Dagg" in s and len(s["Dagg"]) and s["Dagg"][0] > 0:
+        ell = s["ell"]
+        s["Mg_D0"] = np.log(np.where(ell > 0, ell, 1.0) / s["Dagg"][0]) * (ell > 0)
+
+
+def mb_used(s, mb=None):
+    """The reading of M_b the fits of series s use: mb (default MB) if s has it, else
+    'every'."""
+    mb = mb or MB
+    return mb if f"Mb_{mb}" in s else "every"
+
+
+def mg_used(s, mg=None):
+    mg = mg or MG
+    return mg if f"Mg_{mg}" in s else "D"
+
+
+def use_readings(s, mb=None, mg=None):
+    """Put the chosen readings in s["Mb"] and s["Mg"]."""
+    if "Mb_every" in s:
+        s["Mb"] = s[f"Mb_{mb_used(s, mb)}"]
+    if "Mg_D" in s:
+        s["Mg"] = s[f"Mg_{mg_used(s, mg)}"]
+    return s
+
+
+def read_series(path, mb=None, mg=None):
     """fix ave/time file: '# TimeStep v_a v_b ...' header line, then rows.  A sweep
-    keeps finished points compressed: PATH.gz is read when PATH is not there."""
+    keeps finished points compressed: PATH.gz is read when PATH is not there.  With the
+    readings of M_b and M_g as columns, the chosen ones (mb, mg; default MB, MG) in "Mb"
+    and "Mg"."""
     if not os.path.isfile(path) and os.path.isfile(path + ".gz"):
         path += ".gz"
     names = None
@@ -44,7 +103,9 @@ def read_series(path):
     if names is None:
         raise ValueError(f"{path}: no '# TimeStep' header")
     data = np.loadtxt(path, comments="#", ndmin=2)
-    return {n: data[:, k] for k, n in enumerate(names)}
+    s = {n: data[:, k] for k, n in enumerate(names)}
+    add_readings(s)
+    return use_readings(s, mb, mg)
 
 
 def read_profiles(path):
@@ -101,12 +162,19 @@ def rates(series, start=1.0, dt=None, end=None):
     t = time_of(series, dt)[m]
     gdot = float(np.mean(series["gdot"][m]))
     out = {"gdot": gdot}
-    for key, col in (("K_g", "Mg"), ("K_b", "Mb"), ("K_e", "Me")):
+    cols = [("K_g", "Mg"), ("K_b", "Mb"), ("K_e", "Me")]
+    # every reading beside the chosen one (K_b_every, K_g_D0, ...)
+    cols += [(f"K_b_{r}", f"Mb_{r}") for r in MB_READINGS if f"Mb_{r}" in series]
+    cols += [(f"K_g_{r}", f"Mg_{r}") for r in MG_READINGS if f"Mg_{r}" in series]
+    for key, col in cols:
+        if col not in series:
+            continue
         f = linfit(t, series[col][m])
         out[key] = f
         # normalised rate K t_i = K / gdot (= slope against strain)
         out[key + "_ti"] = Fit(f.slope / gdot, f.intercept, f.slope_err / gdot,
                                f.intercept_err, f.r2, f.n)
+    out["mb_reading"], out["mg_reading"] = mb_used(series), mg_used(series)
     return out
 
 
@@ -191,7 +259,19 @@ def summary_text(r):
         f, g = r[k], r[k + "_ti"]
         L.append(f"{k} = {f.slope:.5g} +- {f.slope_err:.2g} 1/s   {k} t_i = {g.slope:.5g} +- "
                  f"{g.slope_err:.2g}   ({name}, fit R^2 = {f.r2:.3f}, n = {f.n})")
+    L.append(readings_text(r))
     return "\n".join(L) + "\n"
+
+
+def readings_text(r):
+    """K_b t_i of every reading of M_b and K_g t_i with D and D0 (those the series has)."""
+    def one(k):
+        f = r.get(k + "_ti")
+        return f"{f.slope:.5g} +- {f.slope_err:.2g}" if f else "not in the series"
+    b = ", ".join(f"{x} {one('K_b_' + x)}" for x in MB_READINGS)
+    g = ", ".join(f"{x} {one('K_g_' + x)}" for x in MG_READINGS)
+    return (f"K_b t_i by reading of M_b: {b} (fits use: {r['mb_reading']})\n"
+            f"K_g t_i with D and D0: {g} (fits use: {r['mg_reading']})")
 
 
 def plot(r, outdir):
@@ -237,12 +317,28 @@ def plot(r, outdir):
     plt.close(fig)
 
 
+def add_reading_options(ap):
+    """--mb and --mg for the command-line tools that fit rates."""
+    ap.add_argument("--mb", choices=MB_READINGS, default=MB,
+                    help="reading of M_b for the fits (doc/fix_agglomerate.rst; default %(default)s; "
+                         "a series without it falls back to 'every')")
+    ap.add_argument("--mg", choices=MG_READINGS, default=MG,
+                    help="M_g with the current D or with D0 for the fits (default %(default)s)")
+
+
+def set_readings(args):
+    global MB, MG
+    MB, MG = args.mb, args.mg
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("outdir")
     ap.add_argument("--steady", type=float, default=1.0, help="strain where the steady part starts")
     ap.add_argument("--no-plots", action="store_true")
+    add_reading_options(ap)
     a = ap.parse_args(argv)
+    set_readings(a)
     r = analyse(a.outdir, a.steady)
     text = summary_text(r)
     with open(os.path.join(a.outdir, "summary.txt"), "w") as f:

@@ -1,6 +1,6 @@
 """Analysis of a fixed-time sweep (issue 14, SPEC 4 and 7): both protocols side by side.
 
-  fixed_time.py DIR [--results RESDIR] [--nboot N]
+  fixed_time.py DIR [--results RESDIR] [--nboot N] [--mb initial|every|net] [--mg D|D0]
 
 DIR is a sweep written by `sweep.py points ... --time T` (points.txt, pNN/series.dat.gz of
 the finished points, those with pNN/done).  For every finished run the rates are fitted
@@ -20,7 +20,11 @@ other than the sweep's are the stiffness checks, not fitted: each is compared wi
 run of the same (I, xi) over the same time (the check's duration: a check may be shorter
 than the sweep's runs, and the soft run is then cut at that time), in every protocol.
 
-Writes RESDIR (default DIR/results): runs.csv, fits.json, fits.md (both protocols, with
+M_b and M_g are the readings given by --mb and --mg (doc/fix_agglomerate.rst; a series
+written before the readings were output has M_b counted at every loss, which is then
+used); runs.csv and readings.md also have K t_i of every reading.
+
+Writes RESDIR (default DIR/results): runs.csv, readings.md, fits.json, fits.md (both protocols, with
 errors), checks.md and checks.json (stiffness: ratios with errors), and figures: rates_raw.png (K against I, the study's
 figure 5), for each protocol its collapse, master curves and phase diagram (scaling.py;
 figures 7 and 8), M_g and M_b against strain at the lowest I and M_e against strain at
@@ -90,6 +94,7 @@ def fit_windows(pdir, base, series):
             row[f"K{m}_ti"], row[f"K{m}_ti_serr"] = float(f.slope), float(f.slope_err)
             row[f"K{m}"] = float(fr.slope)
             row[f"M{m}_end"] = float(s[f"M{m}"][-1])
+        row.update(sweep.reading_columns(r))
         rows.append(row)
     return rows
 
@@ -661,7 +666,9 @@ def main(argv=None):
     ap.add_argument("dir")
     ap.add_argument("--results", default=None)
     ap.add_argument("--nboot", type=int, default=100)
+    agg_analysis.add_reading_options(ap)
     a = ap.parse_args(argv)
+    agg_analysis.set_readings(a)
     res = a.results or os.path.join(a.dir, "results")
     os.makedirs(res, exist_ok=True)
     rows = runs(a.dir)
@@ -673,6 +680,8 @@ def main(argv=None):
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()
         w.writerows(rows)
+    with open(os.path.join(res, "readings.md"), "w") as f:
+        f.write(sweep.readings_table(rows, window="protocol"))
     names = [p[0] for p in PROTOCOLS]
     out, lines = {}, ["| quantity | " + " | ".join(names) + " |",
                       "|---|" + "---|" * len(names)]

@@ -1,7 +1,7 @@
 """The size effect on the normalised rates (issue 14): the paper-size scene against the
 reduced one at the same (I, xi), contacts and duration.
 
-  size_effect.py DIR [--results R]
+  size_effect.py DIR [--results R] [--mb initial|every|net] [--mg D|D0]
 
 DIR holds points.txt and the finished runs pNN/ (written by sweep.py points, run by
 run-sweep.sh); every run is compared with the first one (the paper-size run).  For each
@@ -11,8 +11,10 @@ initial bonds and the measured I and xi.  The scatter between realisations of th
 reduced scene (fixed_time.py's scatter model, from --scatter FITS.json) can be given to
 judge whether a difference exceeds the noise of one run.
 
-Writes R (default DIR/results): size_effect.md and size_effect.png (M against strain for
-every run, both sizes).
+M_b and M_g are the readings given by --mb and --mg (doc/fix_agglomerate.rst; a series
+written before the readings were output has M_b counted at every loss, which is then
+used).  Writes R (default DIR/results): size_effect.md and size_effect.png (M against
+strain for every run, both sizes), readings.md (K t_i of every reading of M_b and M_g).
 """
 import argparse
 import json
@@ -38,6 +40,7 @@ def measure(pdir):
         r = agg_analysis.analyse(pdir, start=start, series=series)
         s = r["series"]
         out[name] = {m: (float(r[f"K_{m}_ti"].slope), float(r[f"K_{m}_ti"].slope_err)) for m in MODES}
+        out[name]["readings"] = dict(sweep.reading_columns(r), window=name, I=r["I"], xi=r["xi"])
         out["I"], out["xi"], out["strain"] = r["I"], r["xi"], r["strain_end"]
         out["wet0"], out["bonds0"] = float(s["Nwet0"][0]), float(s["B0"][0])
         out["series"] = s
@@ -49,7 +52,9 @@ def main(argv=None):
     ap.add_argument("dir")
     ap.add_argument("--results", default=None)
     ap.add_argument("--scatter", default=None, help="fits.json of fixed_time.py (realisation scatter)")
+    agg_analysis.add_reading_options(ap)
     a = ap.parse_args(argv)
+    agg_analysis.set_readings(a)
     res = a.results or os.path.join(a.dir, "results")
     os.makedirs(res, exist_ok=True)
     runs = [(n, v) for n, v in ((n, sweep.point_vars(s)) for n, s in sweep.read_points(a.dir))
@@ -95,6 +100,9 @@ def main(argv=None):
             lines.append(f"| {n} | {w} | " + " | ".join(cells) + " |")
     with open(os.path.join(res, "size_effect.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+    with open(os.path.join(res, "readings.md"), "w") as f:
+        f.write(sweep.readings_table([dict(d[w]["readings"], name=n) for n, _, d in data
+                                      for w, _ in WINDOWS], window="window"))
     print("\n".join(lines))
     import matplotlib
     matplotlib.use("Agg")

@@ -9,11 +9,13 @@ analysis of their outputs (SPEC sections 5-7).
   sweep.py refit RESDIR
       the scaling fits and figures again from RESDIR/results.csv (after a change of
       the fits, when the runs themselves are no longer at hand).
-  sweep.py analyse DIR [--results RESDIR]
+  sweep.py analyse DIR [--results RESDIR] [--mb initial|every|net] [--mg D|D0]
       reads every point's series.dat (tools/agg_analysis.py), computes I, xi and the
       normalised rates K t_i with their errors, flags runs that dispersed at once, runs
       the scaling analysis (tools/scaling.py) and writes RESDIR/results.csv,
-      results.md, fits.json, rates.png, collapse.png, phase_diagram.png.
+      results.md, fits.json, rates.png, collapse.png, phase_diagram.png.  The fits use
+      the reading of M_b and M_g given by --mb and --mg (doc/fix_agglomerate.rst); the
+      table also has K t_i of every reading.
 
 Points are given as target I (the wall velocity follows from the measured h and <d>)
 and target xi (gamma_s = xi sigma_p <d>_nominal / pi with <d>_nominal = 1.5 d_min, the
@@ -152,12 +154,53 @@ def collect(d, steady=1.0):
         row["Mg_end"], row["Mb_end"], row["Me_end"] = (float(s["Mg"][-1]), float(s["Mb"][-1]),
                                                        float(s["Me"][-1]))
         row["Fn"], row["Ft"] = r["Fn"], r["Ft"]
+        row.update(reading_columns(r))
         rows.append(row)
     return rows
 
 
+def reading_columns(r):
+    """K t_i of every reading of M_b and of M_g with D and D0 (nan where the series has no
+    such column), and the readings the fits used, from an agg_analysis.analyse result."""
+    row = {}
+    for m, readings in (("b", agg_analysis.MB_READINGS), ("g", agg_analysis.MG_READINGS)):
+        for x in readings:
+            f = r.get(f"K_{m}_{x}_ti")
+            row[f"K{m}_{x}_ti"] = float(f.slope) if f else float("nan")
+            row[f"K{m}_{x}_ti_err"] = float(f.slope_err) if f else float("nan")
+    row["Mb_reading"], row["Mg_reading"] = r["mb_reading"], r["mg_reading"]
+    return row
+
+
+def readings_table(rows, window=None):
+    """Markdown: per run (and window, the rows' key `window` if given) K_b t_i of the three
+    readings of M_b and K_g t_i with D and with D0, with their standard errors ('–' where
+    the series has no such column), and the readings the fits used."""
+    def cell(r, k):
+        y, e = r.get(k, float("nan")), r.get(k + "_err", float("nan"))
+        return "–" if not math.isfinite(y) else f"{y:.3g} ± {e:.1g}"
+    head = ["run"] + (["window"] if window else []) + ["I", "ξ"]
+    head += [f"K_b t_i, {x}" for x in agg_analysis.MB_READINGS]
+    head += [f"K_g t_i, {x}" for x in agg_analysis.MG_READINGS] + ["fits use"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [r["name"]] + ([str(r[window])] if window else []) + [f"{r['I']:.3g}", f"{r['xi']:.3g}"]
+        cells += [cell(r, f"Kb_{x}_ti") for x in agg_analysis.MB_READINGS]
+        cells += [cell(r, f"Kg_{x}_ti") for x in agg_analysis.MG_READINGS]
+        cells.append(f"M_b {r['Mb_reading']}, M_g {r['Mg_reading']}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return ("K t_i of every reading of M_b (initial bonds lost, every loss, net loss) and of "
+            "M_g (with the current D, with D0), doc/fix_agglomerate.rst; '–': not in the series "
+            "(written before the readings were output).\n\n" + "\n".join(lines) + "\n")
+
+
 COLUMNS = ["name", "I", "xi", "strain", "steady_from", "dispersed", "Kg_ti", "Kg_ti_err",
            "Kb_ti", "Kb_ti_err", "Ke_ti", "Ke_ti_err", "Mg_end", "Mb_end", "Me_end", "Fn", "Ft"]
+# after the columns of older tables, so that those keep their layout
+COLUMNS += [f"Kb_{x}_ti{e}" for x in agg_analysis.MB_READINGS for e in ("", "_err")]
+COLUMNS += [f"Kg_{x}_ti{e}" for x in agg_analysis.MG_READINGS for e in ("", "_err")]
+COLUMNS += ["Mb_reading", "Mg_reading"]
+TEXT_COLUMNS = ("name", "Mb_reading", "Mg_reading")
 
 
 def read_table(path):
@@ -168,7 +211,7 @@ def read_table(path):
         for r in csv.DictReader(f):
             row = {}
             for k, v in r.items():
-                if k == "name":
+                if k in TEXT_COLUMNS:
                     row[k] = v
                 elif k == "dispersed":
                     row[k] = v == "True"
@@ -203,7 +246,10 @@ def main(argv=None):
     a.add_argument("--results", default=None)
     a.add_argument("--nboot", type=int, default=100)
     a.add_argument("--steady", type=float, default=1.0, help="strain where the rate fits start")
+    agg_analysis.add_reading_options(a)
     args = ap.parse_args(argv)
+    if args.cmd == "analyse":
+        agg_analysis.set_readings(args)
     if args.cmd == "points":
         bed = args.bed or os.path.join(os.path.abspath(args.dir), "agg.restart")
         pts = make_points(args.dir, [float(x) for x in args.I.split(",")],
@@ -223,6 +269,8 @@ def main(argv=None):
         if not rows:
             sys.exit(f"no point outputs (p*/series.dat) in {args.dir}")
         scaling.write_table(rows, res, COLUMNS)
+        with open(os.path.join(res, "readings.md"), "w") as f:
+            f.write(readings_table(rows))
         print(f"{len(rows)} runs ({sum(r['dispersed'] for r in rows)} dispersed at once); "
               f"table in {res}/results.csv and results.md")
     try:

@@ -409,5 +409,85 @@ class SizeEffect(unittest.TestCase):
         self.assertTrue(os.path.isfile(os.path.join(d, "results", "size_effect.png")))
 
 
+class Readings(unittest.TestCase):
+    """The readings of M_b and M_g in the analysis (agg_analysis.py): a series with the
+    columns of every reading fits each with its own slope and uses the chosen one (default:
+    initial bonds lost; --mb, --mg); a series written before the readings existed (the
+    committed run p11) is read with M_b counted at every loss, the net loss from its bond
+    counts and M_g with D0 from its l and D columns."""
+
+    def setUp(self):
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import agg_analysis
+        self.aa = agg_analysis
+        self.addCleanup(setattr, agg_analysis, "MB", agg_analysis.MB)
+        self.addCleanup(setattr, agg_analysis, "MG", agg_analysis.MG)
+
+    def test_new_series(self):
+        import numpy as np
+        aa = self.aa
+        d = tempfile.mkdtemp(prefix="captest-readings-")
+        self.addCleanup(shutil.rmtree, d)
+        n, gdot, h, v = 50, 4.0, 0.02, 0.08          # v / h = gdot
+        t = np.linspace(0.0, 2.0, n)
+        slopes = {"Mb_initial": 0.03, "Mb_every": 0.09, "Mb_net": 0.01, "Mg": 0.05, "Mg_D0": 0.07}
+        cols = {"strain_now": gdot * t, "h": np.full(n, h), "davg": np.full(n, 1e-3),
+                "gdot": np.full(n, gdot), "I": np.full(n, 0.01), "xi": np.full(n, 2.0),
+                "Pavg": np.full(n, 140.0), "tauavg": np.full(n, 40.0), "vtop": np.full(n, v),
+                "Fn": np.ones(n), "Ft": np.ones(n), "ncl": np.ones(n), "Me": 0.02 * t,
+                "Nwet0": np.full(n, 300.0), "B0": np.full(n, 800.0), "Bnow": np.full(n, 700.0),
+                "ell": np.full(n, 0.01), "Dagg": np.full(n, 0.009)}
+        for k, a in slopes.items():
+            cols[k] = a * t
+        cols["Mb"] = cols["Mb_initial"]              # f_agg[8], the fix's default
+        names = list(cols)
+        with open(os.path.join(d, "series.dat"), "w") as f:
+            f.write("# Time-averaged data\n# TimeStep " + " ".join("v_" + k for k in names) + "\n")
+            for k in range(n):
+                f.write(f"{k * 100} " + " ".join(repr(float(cols[c][k])) for c in names) + "\n")
+        r = aa.analyse(d, start=0.0)
+        self.assertEqual((r["mb_reading"], r["mg_reading"]), ("initial", "D"))
+        for x in aa.MB_READINGS:
+            self.assertAlmostEqual(r[f"K_b_{x}_ti"].slope, slopes[f"Mb_{x}"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_D0_ti"].slope, slopes["Mg_D0"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_D_ti"].slope, slopes["Mg"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_b_ti"].slope, slopes["Mb_initial"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_ti"].slope, slopes["Mg"] / gdot, places=12)
+        # the command-line choice
+        import argparse
+        ap = argparse.ArgumentParser()
+        aa.add_reading_options(ap)
+        aa.set_readings(ap.parse_args(["--mb", "every", "--mg", "D0"]))
+        r = aa.analyse(d, start=0.0)
+        self.assertEqual((r["mb_reading"], r["mg_reading"]), ("every", "D0"))
+        self.assertAlmostEqual(r["K_b_ti"].slope, slopes["Mb_every"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_ti"].slope, slopes["Mg_D0"] / gdot, places=12)
+        self.assertIn("K_b t_i by reading of M_b: initial 0.0075", aa.summary_text(r))
+
+    def test_older_series(self):
+        import numpy as np
+        aa = self.aa
+        path = os.path.join(SCENE, "sweeps", "fixed-time", "p11", "series.dat")
+        if not os.path.isfile(path + ".gz"):
+            self.skipTest("the committed run p11 is not there")
+        s = aa.read_series(path)
+        self.assertNotIn("Mb_initial", s)
+        self.assertEqual(aa.mb_used(s), "every")
+        import gzip
+        with gzip.open(path + ".gz", "rt") as f:
+            names = [l for l in f if l.startswith("# TimeStep")][0][1:].split()
+        raw = np.loadtxt(path + ".gz", comments="#", ndmin=2)
+        col = {n: raw[:, k] for k, n in enumerate(names)}
+        np.testing.assert_array_equal(s["Mb"], col["v_Mb"])
+        np.testing.assert_array_equal(s["Mb_every"], col["v_Mb"])
+        np.testing.assert_allclose(s["Mb_net"], (col["v_B0"] - col["v_Bnow"]) / col["v_B0"], rtol=1e-15)
+        np.testing.assert_allclose(s["Mg_D0"], np.log(col["v_ell"] / col["v_Dagg"][0]), rtol=1e-12)
+        # at the first analysis D = D0
+        self.assertAlmostEqual(s["Mg_D0"][0], col["v_Mg"][0], delta=2e-5)
+        r = aa.analyse(os.path.dirname(path), start=0.0, series=s)
+        self.assertNotIn("K_b_initial_ti", r)
+        self.assertEqual(r["K_b_ti"], r["K_b_every_ti"])
+
+
 if __name__ == "__main__":
     unittest.main()
