@@ -3,8 +3,8 @@
 
    Pure functions for fix agglomerate, free of LAMMPS so that unit tests
    can call them: connected components of a graph, eigenvalues of a
-   symmetric 3x3 tensor, and the axes of the uniform ellipsoid that has a
-   given gyration tensor.
+   symmetric 3x3 tensor, the axes of the uniform ellipsoid that has a
+   given gyration tensor, and the three readings of the breakage M_b.
 ------------------------------------------------------------------------- */
 
 #ifndef CAPILLARY_AGGLOMERATE_GEOMETRY_H
@@ -142,6 +142,43 @@ inline double elongation(double long_axis, double mean_diameter)
 {
   if (mean_diameter <= 0.0 || long_axis <= 0.0) return 0.0;
   return std::log(long_axis / mean_diameter);
+}
+
+// The three readings of the study's breakage (its Eq. 14: "the ratio of the number N_lostc
+// of broken capillary contacts to the total number of capillary contacts N_ci at the
+// initial state") when bridges may form again; doc/fix_agglomerate.rst.  All over the
+// bonds of the first analysis, nbond0:
+//   every:   every bond lost since then (rupture or drainage), re-formed ones again;
+//   initial: the bonds of the first analysis that do not exist now (one that broke and
+//            formed again exists);
+//   net:     bonds then less bonds now (bonds formed later make up for lost ones; may be
+//            negative).
+// Without re-formation all three are equal.  0 when there was no bond at the start.
+struct Breakage {
+  double every, initial, net;
+};
+
+template <class Int>
+inline Breakage breakage(Int nbond0, Int nlost_events, Int ninitial_lost, Int nbond_now)
+{
+  if (nbond0 <= 0) return {0.0, 0.0, 0.0};
+  const double n0 = (double) nbond0;
+  return {(double) nlost_events / n0, (double) ninitial_lost / n0,
+          (double) (nbond0 - nbond_now) / n0};
+}
+
+// How many of an atom's initial partners (init, n0 IDs) it still has a bridge to, given
+// its partners now (now, n IDs).  O(n0 n): both lists hold at most a few tens of IDs.
+template <class Tag> inline int bonds_present(const Tag *init, int n0, const Tag *now, int n)
+{
+  int found = 0;
+  for (int a = 0; a < n0; a++)
+    for (int b = 0; b < n; b++)
+      if (now[b] == init[a]) {
+        found++;
+        break;
+      }
+  return found;
 }
 
 }    // namespace Capillary

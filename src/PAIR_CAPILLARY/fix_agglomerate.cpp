@@ -6,6 +6,7 @@
 #include "fix_agglomerate.h"
 
 #include "agglomerate_geometry.h"
+#include "capillary_tag_map.h"
 #include "capillary_lammps_compat.h"
 #include "fix_capillary_bridge.h"
 #include "capillary_bridge_engine.h"
@@ -64,8 +65,8 @@ int sum_sizes(int n, char *inbuf, int &flag, int *& /*procs*/, char *& /*outbuf*
 /* ---------------------------------------------------------------------- */
 
 FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), state(nullptr), inagg(nullptr), comm_mode(COMM_LABEL),
-    bytes(0.0)
+    Fix(lmp, narg, arg), pair(nullptr), state(nullptr), inagg(nullptr), nbond0_atom(nullptr),
+    bond0(nullptr), aggtag(nullptr), ncol0(1), have_bond0(1), comm_mode(COMM_LABEL), bytes(0.0)
 {
   if (narg < 4) error->all(FLERR, "Illegal fix agglomerate command: expected 'fix ID group agglomerate N'");
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -73,6 +74,7 @@ FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Illegal fix agglomerate command: N = {} must be a positive integer", arg[3]);
 
   drain = 1;
+  breakage = BREAK_INITIAL;
   int iarg = 4;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "drain") == 0) {
@@ -84,6 +86,17 @@ FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "Illegal fix agglomerate command: drain must be yes or no, not '{}'",
                    arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "breakage") == 0) {
+      if (iarg + 2 > narg)
+        error->all(FLERR, "Illegal fix agglomerate command: keyword breakage needs initial, "
+                          "every or net");
+      if (strcmp(arg[iarg + 1], "initial") == 0) breakage = BREAK_INITIAL;
+      else if (strcmp(arg[iarg + 1], "every") == 0) breakage = BREAK_EVERY;
+      else if (strcmp(arg[iarg + 1], "net") == 0) breakage = BREAK_NET;
+      else
+        error->all(FLERR, "Illegal fix agglomerate command: breakage must be initial, every "
+                          "or net, not '{}'", arg[iarg + 1]);
+      iarg += 2;
     } else {
       error->all(FLERR, "Illegal fix agglomerate command: unknown keyword '{}'", arg[iarg]);
     }
@@ -91,7 +104,7 @@ FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
 
   restart_global = 1;
   restart_peratom = 1;
-  maxexchange = 2;
+  maxexchange = 5;    // set in init() from the bridge store's maxbridge
   comm_forward = 4;
 
   vector_flag = 1;
@@ -104,7 +117,7 @@ FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
 
   initialised = 0;
   nwet0 = nbond0 = nlost = formed0 = lost0 = 0;
-  vdrained0 = liquid0 = 0.0;
+  vdrained0 = liquid0 = diam0 = 0.0;
   have_com = 0;
   com_prev[0] = com_prev[1] = com_prev[2] = 0.0;
   for (double &o : out) o = 0.0;
@@ -114,7 +127,11 @@ FixAgglomerate::FixAgglomerate(LAMMPS *lmp, int narg, char **arg) :
   FixAgglomerate::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nmax; i++) state[i] = inagg[i] = 0.0;
+  for (int i = 0; i < atom->nmax; i++) {
+    state[i] = inagg[i] = 0.0;
+    nbond0_atom[i] = 0;
+    aggtag[i] = 0;
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -125,6 +142,9 @@ FixAgglomerate::~FixAgglomerate()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(state);
   memory->destroy(inagg);
+  memory->destroy(nbond0_atom);
+  memory->destroy(bond0);
+  memory->destroy(aggtag);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -152,18 +172,21 @@ void FixAgglomerate::init()
     error->all(FLERR, "fix agglomerate: pair {} has no liquid (define "
                       "'fix property/atom d_liquid ghost yes' and liquid pair_coeff terms)",
                pair->style());
+  // an atom carries at most maxbridge initial partners (they were its bridges); read by
+  // comm->init(), which follows modify->init()
+  maxexchange = 4 + std::max(ncol0, pair->store()->maxbridge);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixAgglomerate::setup(int /*vflag*/)
 {
-  analyse();
+  analyse(true);
 }
 
 void FixAgglomerate::end_of_step()
 {
-  analyse();
+  analyse(false);
 }
 
 /* ----------------------------------------------------------------------
@@ -181,7 +204,7 @@ void FixAgglomerate::end_of_step()
    Membership and counters depend on IDs only, never on the decomposition.
 ------------------------------------------------------------------------- */
 
-void FixAgglomerate::analyse()
+void FixAgglomerate::analyse(bool at_setup)
 {
   FixCapillaryBridge *fixb = pair->store();
   pair->ensure_map();
@@ -300,19 +323,25 @@ void FixAgglomerate::analyse()
     pair->drain_atoms(out);
   }
 
-  // bridges now (those just drained are gone), each counted by its lower-ID atom
-  bigint nbond = 0, mybonds = 0;
+  // bridges now (those just drained are gone), each counted by its lower-ID atom, and
+  // the bonds of the first analysis that still exist, each counted on the atom that
+  // keeps it (one reduction of both)
+  // (atom IDs change only between runs: checked at the start of each)
+  if (!initialised) record_bond0(nlocal);
+  else if (at_setup) follow_renumbering();
+  bigint mine[2] = {0, 0}, sums[2];
   for (int i = 0; i < nlocal; i++)
     for (int m = 0; m < fixb->nbridge[i]; m++)
-      if (fixb->partner[i][m] > tag[i]) mybonds++;
-  MPI_Allreduce(&mybonds, &nbond, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  bytes += sizeof(bigint);
+      if (fixb->partner[i][m] > tag[i]) mine[0]++;
+  mine[1] = count_bond0_present();
+  MPI_Allreduce(mine, sums, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  bytes += sizeof(mine);
+  const bigint nbond = sums[0], nbond0_present = sums[1];
   const bigint lost_now = fixb->nruptured + fixb->ndrained;
   if (!initialised) {
     nbond0 = nbond;
     formed0 = fixb->nformed;
     lost0 = lost_now;
-    initialised = 1;
   }
 
   // 5. geometry: member positions x + shift . box vectors are contiguous across periodic
@@ -381,12 +410,18 @@ void FixAgglomerate::analyse()
     for (int d = 0; d < 3; d++) com_prev[d] = com[d];
     have_com = 1;
   }
+  if (!initialised) {
+    diam0 = mean_diam;
+    initialised = 1;
+  }
 
   // 6. the outputs; the busiest rank's bytes (this reduction's own 8 not counted)
   double bmax = 0.0;
   MPI_Allreduce(&bytes, &bmax, 1, MPI_DOUBLE, MPI_MAX, world);
   const bigint formed = fixb->nformed - formed0;
   const bigint lostb = lost_now - lost0;
+  const bigint lost_initial = nbond0 - nbond0_present;
+  const Capillary::Breakage mb = Capillary::breakage(nbond0, lostb, lost_initial, nbond);
   out[NAGG] = (double) best_size;
   out[NWET0] = nwet0;
   out[NBOND] = nbond;
@@ -394,11 +429,19 @@ void FixAgglomerate::analyse()
   out[NBOND_LOST] = lostb;
   out[NBOND_FORMED] = formed;
   out[NLOST] = nlost;
-  out[MB] = nbond0 > 0 ? (double) lostb / nbond0 : 0.0;
+  out[MB_EVERY] = mb.every;
+  out[MB_INITIAL] = have_bond0 ? mb.initial : -1.0;
+  out[MB_NET] = mb.net;
+  out[NBOND0_LOST] = have_bond0 ? (double) lost_initial : -1.0;
+  out[MB] = breakage == BREAK_EVERY ? out[MB_EVERY]
+      : breakage == BREAK_NET       ? out[MB_NET]
+                                    : out[MB_INITIAL];
   out[ME] = nwet0 > 0 ? (double) nlost / nwet0 : 0.0;
   out[MG] = Capillary::elongation(long_axis, mean_diam);
   out[LONG_AXIS] = long_axis;
   out[MEAN_DIAM] = mean_diam;
+  out[MG0] = Capillary::elongation(long_axis, diam0);
+  out[MEAN_DIAM0] = diam0;
   out[VDRAINED] = fixb->vdrained - vdrained0;
   out[COMX] = com[0];
   out[COMY] = com[1];
@@ -408,6 +451,116 @@ void FixAgglomerate::analyse()
   out[ROUNDS] = rounds;
   out[BYTES] = bmax;
   last_analysis = update->ntimestep;
+}
+
+/* ----------------------------------------------------------------------
+   the bonds of the first analysis, for the reading "initial bonds lost":
+   each atom keeps the partners of its bridges of higher ID (so each bond is
+   kept once); the columns are the largest count of any atom (one reduction).
+   Memory: (1 + ncol0) IDs and one int per atom; ncol0 is at most maxbridge,
+   and about half the mean coordination of a packed agglomerate
+------------------------------------------------------------------------- */
+
+void FixAgglomerate::record_bond0(int nlocal)
+{
+  FixCapillaryBridge *fixb = pair->store();
+  const tagint *tag = atom->tag;
+  int mymax = 0, ncol = 0;
+  for (int i = 0; i < nlocal; i++) {
+    int n = 0;
+    for (int m = 0; m < fixb->nbridge[i]; m++)
+      if (fixb->partner[i][m] > tag[i]) n++;
+    mymax = std::max(mymax, n);
+  }
+  MPI_Allreduce(&mymax, &ncol, 1, MPI_INT, MPI_MAX, world);
+  bytes += sizeof(int);
+  resize_bond0(std::max(ncol, 1));
+  for (int i = 0; i < nlocal; i++) {
+    int n = 0;
+    for (int m = 0; m < fixb->nbridge[i]; m++)
+      if (fixb->partner[i][m] > tag[i]) bond0[i][n++] = fixb->partner[i][m];
+    nbond0_atom[i] = n;
+    aggtag[i] = tag[i];
+  }
+  have_bond0 = 1;
+}
+
+// a new column count for bond0 (the rows are not kept: called before any is filled,
+// at the first analysis or when a restart file gives the count)
+void FixAgglomerate::resize_bond0(int ncol)
+{
+  if (ncol == ncol0 && bond0) return;
+  memory->destroy(bond0);
+  ncol0 = ncol;
+  memory->create(bond0, atom->nmax, ncol0, "agglomerate:bond0");
+}
+
+/* ----------------------------------------------------------------------
+   initial bonds that exist now, counted on the atoms that keep them: a
+   bridge record is on both of its atoms, so the keeper's own records
+   answer without communication.  Work: O(initial partners x bridges) per
+   atom.  A keeper that was removed takes its bonds with it: they are lost
+------------------------------------------------------------------------- */
+
+bigint FixAgglomerate::count_bond0_present()
+{
+  FixCapillaryBridge *fixb = pair->store();
+  bigint n = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (nbond0_atom[i] > 0)
+      n += Capillary::bonds_present(bond0[i], nbond0_atom[i], fixb->partner[i], fixb->nbridge[i]);
+  return n;
+}
+
+/* ----------------------------------------------------------------------
+   atom IDs renumbered since the last run (delete_atoms compress yes,
+   reset_atom_ids), checked at the start of each run: the ghosts get their atoms' previous IDs by forward
+   comm, and every initial partner is translated to its new ID.  A partner
+   that is not among the own and ghost atoms was removed, or is beyond the
+   ghost cut-off, so not bridged: its bond is dropped and stays lost even if
+   the two atoms bridge again later (a limitation, doc/fix_agglomerate.rst).
+   One reduction per run when no ID changed; O(own + ghost atoms) when some did
+------------------------------------------------------------------------- */
+
+void FixAgglomerate::follow_renumbering()
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  int mine = 0, any = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (aggtag[i] == 0) aggtag[i] = tag[i];    // created after the start: nothing to follow
+    else if (aggtag[i] != tag[i]) mine = 1;
+  }
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  bytes += sizeof(int);
+  if (!any) return;
+
+  comm_mode = COMM_AGGTAG;
+  CapillaryCompat::forward_comm(comm, this);
+  comm_mode = COMM_LABEL;
+  const int nall = nlocal + atom->nghost;
+  Capillary::TagIndexMap<tagint> old;
+  old.reset(nall, nall);
+  for (int j = nall - 1; j >= 0; j--)
+    if (aggtag[j] > 0) old.insert(aggtag[j], j);
+  bigint dropped = 0;
+  for (int i = 0; i < nlocal; i++) {
+    int n = 0;
+    for (int a = 0; a < nbond0_atom[i]; a++) {
+      const int j = old.first(bond0[i][a]);
+      if (j >= 0) bond0[i][n++] = tag[j];
+      else dropped++;
+    }
+    nbond0_atom[i] = n;
+  }
+  for (int i = 0; i < nlocal; i++) aggtag[i] = tag[i];
+  bigint all = 0;
+  MPI_Allreduce(&dropped, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  bytes += sizeof(bigint);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "fix agglomerate: atom IDs were renumbered; the initial bonds follow "
+                        "their atoms ({} with a partner out of reach counted as lost for good)\n",
+                   all);
 }
 
 /* ----------------------------------------------------------------------
@@ -421,6 +574,8 @@ int FixAgglomerate::pack_forward_comm(int n, int *list, double *buf, int pbc_fla
   int m = 0;
   if (comm_mode == COMM_MEMBER) {
     for (int k = 0; k < n; k++) buf[m++] = inagg[list[k]];
+  } else if (comm_mode == COMM_AGGTAG) {
+    for (int k = 0; k < n; k++) buf[m++] = ubuf(aggtag[list[k]]).d;
   } else {
     for (int k = 0; k < n; k++) {
       const int j = list[k];
@@ -437,6 +592,10 @@ void FixAgglomerate::unpack_forward_comm(int n, int first, double *buf)
   int m = 0;
   if (comm_mode == COMM_MEMBER) {
     for (int i = first; i < first + n; i++) inagg[i] = buf[m++];
+    return;
+  }
+  if (comm_mode == COMM_AGGTAG) {
+    for (int i = first; i < first + n; i++) aggtag[i] = (tagint) ubuf(buf[m++]).i;
     return;
   }
   for (int i = first; i < first + n; i++) {
@@ -468,71 +627,121 @@ void FixAgglomerate::grow_arrays(int nmax)
 {
   memory->grow(state, nmax, "agglomerate:state");
   memory->grow(inagg, nmax, "agglomerate:inagg");
+  memory->grow(nbond0_atom, nmax, "agglomerate:nbond0");
+  memory->grow(bond0, nmax, ncol0, "agglomerate:bond0");
+  memory->grow(aggtag, nmax, "agglomerate:aggtag");
   vector_atom = inagg;
 }
 
 // an atom created after the start (create_atoms, fix pour, ...) is neither an initial
-// member nor ever in the agglomerate, wet or not (state 3); before the first analysis
-// it is an atom like any other
+// member nor ever in the agglomerate, wet or not (state 3), and keeps no initial bond;
+// before the first analysis it is an atom like any other
 void FixAgglomerate::set_arrays(int i)
 {
   state[i] = NEW_ATOM;
   inagg[i] = 0.0;
+  nbond0_atom[i] = 0;
+  aggtag[i] = 0;
 }
 
 void FixAgglomerate::copy_arrays(int i, int j, int /*delflag*/)
 {
   state[j] = state[i];
   inagg[j] = inagg[i];
+  nbond0_atom[j] = nbond0_atom[i];
+  for (int a = 0; a < nbond0_atom[i]; a++) bond0[j][a] = bond0[i][a];
+  aggtag[j] = aggtag[i];
 }
 
+// what moves with an atom: state, membership, ID when last seen, its initial partners
 int FixAgglomerate::pack_exchange(int i, double *buf)
 {
-  buf[0] = state[i];
-  buf[1] = inagg[i];
-  return 2;
+  int m = 0;
+  buf[m++] = state[i];
+  buf[m++] = inagg[i];
+  buf[m++] = ubuf(aggtag[i]).d;
+  buf[m++] = nbond0_atom[i];
+  for (int a = 0; a < nbond0_atom[i]; a++) buf[m++] = ubuf(bond0[i][a]).d;
+  return m;
 }
 
 int FixAgglomerate::unpack_exchange(int nlocal, double *buf)
 {
-  state[nlocal] = buf[0];
-  inagg[nlocal] = buf[1];
-  return 2;
+  int m = 0;
+  state[nlocal] = buf[m++];
+  inagg[nlocal] = buf[m++];
+  aggtag[nlocal] = (tagint) ubuf(buf[m++]).i;
+  nbond0_atom[nlocal] = static_cast<int>(buf[m++]);
+  for (int a = 0; a < nbond0_atom[nlocal]; a++) bond0[nlocal][a] = (tagint) ubuf(buf[m++]).i;
+  return m;
 }
+
+/* ----------------------------------------------------------------------
+   restart: the global list starts with its format (negative; the list of
+   older versions starts with 'initialised', 0 or 1, and has no initial
+   bonds and no D0); per atom: count, state, ID, number of initial
+   partners, the partners
+------------------------------------------------------------------------- */
+
+static constexpr double RESTART_FORMAT = -2.0;
+static constexpr int NGLOBAL = 16;
 
 void FixAgglomerate::write_restart(FILE *fp)
 {
-  const double list[12] = {(double) initialised, (double) nwet0, (double) nbond0,
-                           (double) nlost,       (double) formed0, (double) lost0,
-                           vdrained0,            liquid0,          (double) have_com,
-                           com_prev[0],          com_prev[1],      com_prev[2]};
+  const double list[NGLOBAL] = {RESTART_FORMAT,  (double) initialised, (double) nwet0,
+                                (double) nbond0, (double) nlost,       (double) formed0,
+                                (double) lost0,  vdrained0,            liquid0,
+                                (double) have_com, com_prev[0],        com_prev[1],
+                                com_prev[2],     diam0,                (double) ncol0,
+                                (double) have_bond0};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 12, fp);
+    fwrite(list, sizeof(double), NGLOBAL, fp);
   }
 }
 
 void FixAgglomerate::restart(char *buf)
 {
   auto list = (double *) buf;
-  initialised = static_cast<int>(list[0]);
-  nwet0 = (bigint) list[1];
-  nbond0 = (bigint) list[2];
-  nlost = (bigint) list[3];
-  formed0 = (bigint) list[4];
-  lost0 = (bigint) list[5];
-  vdrained0 = list[6];
-  liquid0 = list[7];
-  have_com = static_cast<int>(list[8]);
-  for (int d = 0; d < 3; d++) com_prev[d] = list[9 + d];
+  int k = 0;
+  const bool old = list[0] >= 0.0;
+  if (!old) k++;
+  initialised = static_cast<int>(list[k++]);
+  nwet0 = (bigint) list[k++];
+  nbond0 = (bigint) list[k++];
+  nlost = (bigint) list[k++];
+  formed0 = (bigint) list[k++];
+  lost0 = (bigint) list[k++];
+  vdrained0 = list[k++];
+  liquid0 = list[k++];
+  have_com = static_cast<int>(list[k++]);
+  for (int d = 0; d < 3; d++) com_prev[d] = list[k++];
+  if (old) {
+    // no initial bonds and no D0 in the file: their readings cannot be continued
+    diam0 = 0.0;
+    have_bond0 = initialised ? 0 : 1;
+    if (initialised && comm->me == 0)
+      error->warning(FLERR, "fix agglomerate: the restart file of an older version holds no "
+                            "initial bonds and no initial diameter D0: the reading 'initial "
+                            "bonds lost' (f_{}[22], [24]) is -1 and M_g with D0 (f_{}[25]) is 0",
+                     id, id);
+    return;
+  }
+  diam0 = list[k++];
+  resize_bond0(std::max(1, static_cast<int>(list[k++])));
+  have_bond0 = static_cast<int>(list[k++]);
 }
 
 int FixAgglomerate::pack_restart(int i, double *buf)
 {
-  buf[0] = 2;    // count of values including itself (LAMMPS convention)
-  buf[1] = state[i];
-  return 2;
+  int m = 1;
+  buf[m++] = state[i];
+  buf[m++] = ubuf(aggtag[i]).d;
+  buf[m++] = nbond0_atom[i];
+  for (int a = 0; a < nbond0_atom[i]; a++) buf[m++] = ubuf(bond0[i][a]).d;
+  buf[0] = m;    // count of values including itself (LAMMPS convention)
+  return m;
 }
 
 void FixAgglomerate::unpack_restart(int nlocal, int nth)
@@ -540,21 +749,30 @@ void FixAgglomerate::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  const int n = static_cast<int>(extra[nlocal][m]);
   state[nlocal] = extra[nlocal][m + 1];
+  nbond0_atom[nlocal] = 0;
+  aggtag[nlocal] = 0;
+  if (n == 2) return;    // an older version's record: the state alone
+  aggtag[nlocal] = (tagint) ubuf(extra[nlocal][m + 2]).i;
+  nbond0_atom[nlocal] = static_cast<int>(extra[nlocal][m + 3]);
+  for (int a = 0; a < nbond0_atom[nlocal]; a++)
+    bond0[nlocal][a] = (tagint) ubuf(extra[nlocal][m + 4 + a]).i;
 }
 
-int FixAgglomerate::size_restart(int /*i*/)
+int FixAgglomerate::size_restart(int i)
 {
-  return 2;
+  return 4 + nbond0_atom[i];
 }
 
 int FixAgglomerate::maxsize_restart()
 {
-  return 2;
+  return 4 + ncol0;
 }
 
 double FixAgglomerate::memory_usage()
 {
-  return 2.0 * atom->nmax * sizeof(double) + label.capacity() * sizeof(tagint) +
-      shift.capacity() * sizeof(int);
+  return 2.0 * atom->nmax * sizeof(double) +
+      (double) atom->nmax * (sizeof(int) + (1.0 + ncol0) * sizeof(tagint) + sizeof(tagint *)) +
+      label.capacity() * sizeof(tagint) + shift.capacity() * sizeof(int);
 }

@@ -23,7 +23,8 @@ WEAK = 0.003    # surface tension of the moving beds, weak enough for the flow t
 
 # f_agg[k] names, in the documented order
 NAMES = ["nagg", "nwet0", "nbond", "nbond0", "lost", "formed", "nlost", "Mb", "Me", "Mg",
-         "l", "D", "drained", "cx", "cy", "cz", "ncluster", "liquid0"]
+         "l", "D", "drained", "cx", "cy", "cz", "ncluster", "liquid0", "rounds", "bytes",
+         "Mb_every", "Mb_initial", "Mb_net", "lost0", "Mg0", "D0"]
 
 
 def data_file(atoms, box, vel=None, triclinic=None):
@@ -115,7 +116,9 @@ class HandBuilt(ct.DeckTest):
         self.assertEqual((a["nagg"], a["nwet0"], a["nbond"], a["nbond0"]), (6, 6, 6, 6))
         self.assertEqual((a["Mb"], a["Me"], a["lost"]), (0, 0, 0))
         self.assertEqual((b["nagg"], b["nbond"], b["lost"], b["formed"]), (6, 5, 1, 0))
-        self.assertEqual(b["Mb"], 1.0 / 6.0)
+        # no bond formed again: the three readings of M_b agree
+        for k in ("Mb", "Mb_every", "Mb_initial", "Mb_net"):
+            self.assertEqual(b[k], 1.0 / 6.0, k)
         self.assertEqual(b["Me"], 0.0)
         self.assertEqual(b["drained"], 0.0)
         # the flat ring: in-plane gyration d^2/2 + r^2/5, out of plane r^2/5
@@ -266,9 +269,10 @@ class Parallel(ct.DeckTest):
             sn, (_, dn) = self.run_np(npr, atoms, vel, wet, L)
             self.assertEqual(len(sn), len(s1))
             for r1, rn in zip(s1, sn):
-                for k in ("nagg", "nwet0", "nbond", "nbond0", "lost", "formed", "nlost", "ncluster"):
+                for k in ("nagg", "nwet0", "nbond", "nbond0", "lost", "formed", "nlost", "ncluster",
+                          "lost0", "Mb", "Mb_every", "Mb_initial", "Mb_net"):
                     self.assertEqual(r1[k], rn[k], f"{k} with {npr} ranks")
-                for k in ("l", "D", "Mg", "cx", "cy", "cz", "drained"):
+                for k in ("l", "D", "Mg", "cx", "cy", "cz", "drained", "D0", "Mg0"):
                     self.assertLessEqual(abs(r1[k] - rn[k]), 1e-9 * max(abs(r1[k]), DMIN),
                                          f"{k} with {npr} ranks")
             member = cols.index("f_agg") - 1
@@ -325,15 +329,28 @@ fix shear all deform 1 xz erate {rate} remap v
         self.assertEqual(len(rows), 30)
         self.assertGreater(rows[-1]["lost"], 0, "no breakage: test vacuous")
         self.assertGreater(rows[-1]["nlost"], 0, "no erosion: test vacuous")
+        self.assertGreater(rows[-1]["formed"], 0, "no bond formed: the readings of M_b coincide")
         prev = None
         for r in rows:
             self.assertEqual(r["nbond"], r["nbond0"] - r["lost"] + r["formed"])
             self.assertRel(r["free"] + r["inbr"] + r["drained"], r["liquid0"], 1e-12)
-            self.assertEqual(r["Mb"], r["lost"] / r["nbond0"])
+            # the three readings of M_b, and the default one in f_agg[8]
+            self.assertEqual(r["Mb_every"], r["lost"] / r["nbond0"])
+            self.assertEqual(r["Mb_initial"], r["lost0"] / r["nbond0"])
+            self.assertEqual(r["Mb_net"], (r["nbond0"] - r["nbond"]) / r["nbond0"])
+            self.assertEqual(r["Mb"], r["Mb_initial"])
+            # an initial bond lost was lost at least once; bonds now include every initial
+            # bond that exists: net <= initial <= every
+            self.assertLessEqual(r["lost0"], r["lost"])
+            self.assertLessEqual(r["nbond0"] - r["nbond"], r["lost0"])
             self.assertEqual(r["Me"], r["nlost"] / r["nwet0"])
             self.assertEqual(r["nagg"], r["nwet0"] - r["nlost"])    # drain yes: nobody rejoins
+            self.assertEqual(r["D0"], rows[0]["D0"])
+            if r["nagg"] > 0:
+                self.assertRel(r["Mg0"], math.log(r["l"] / r["D0"]), 1e-14)
             if prev:
-                for k in ("lost", "formed", "nlost", "drained", "Mb", "Me"):
+                # M_b as initial bonds lost falls when an initial bond forms again
+                for k in ("lost", "formed", "nlost", "drained", "Mb_every", "Me"):
                     self.assertGreaterEqual(r[k], prev[k], k)
             prev = r
 
@@ -368,9 +385,10 @@ thermo 100
         self.assertGreater(rb1[-1]["nlost"], 0, "no erosion before the restart: test vacuous")
         self.assertEqual(len(rb), 8)
         for x, y in zip(ra[16:], rb):
-            for k in ("nagg", "nwet0", "nbond", "nbond0", "lost", "formed", "nlost", "ncluster"):
+            for k in ("nagg", "nwet0", "nbond", "nbond0", "lost", "formed", "nlost", "ncluster",
+                      "lost0", "Mb", "Mb_every", "Mb_initial", "Mb_net"):
                 self.assertEqual(x[k], y[k], k)
-            for k in ("l", "D", "drained", "liquid0", "cx", "cy", "cz"):
+            for k in ("l", "D", "drained", "liquid0", "cx", "cy", "cz", "D0", "Mg0"):
                 self.assertLessEqual(abs(x[k] - y[k]), 1e-9 * max(abs(x[k]), DMIN), k)
         _, da = ct.read_dump(os.path.join(wa, "final.dump"))
         _, db = ct.read_dump(os.path.join(wb, "final.dump"))
@@ -445,6 +463,8 @@ class BadInput(ct.DeckTest):
             ("fix agg all agglomerate 10 drain maybe", None, "maybe"),
             ("fix agg all agglomerate 10 drain", None, "drain"),
             ("fix agg all agglomerate 10 colour red", None, "colour"),
+            ("fix agg all agglomerate 10 breakage all", None, "breakage must be initial, every or net, not 'all'"),
+            ("fix agg all agglomerate 10 drain yes breakage", None, "breakage needs"),
             ("fix agg all agglomerate 10", "pair_style granular", "requires pair_style granular/capillary"),
         ]
         for agg, pair, word in cases:

@@ -161,11 +161,16 @@ class Scene(ct.DeckTest):
         self.assertLessEqual(Nwet0[0], NAGG)
         self.assertGreaterEqual(Nwet0[0], NAGG - 3)
         self.assertEqual(B0[0], nb[0], "initial bonds = initial bridges")
-        for col in (Blost, Bform, Plost, s["Mb"], s["Me"]):
+        # M_b counted at every loss is cumulative (the fix's default reading, initial bonds
+        # lost, falls when an initial bond forms again: test_breakage.py)
+        for col in (Blost, Bform, Plost, s["Mb_every"], s["Me"]):
             self.assertTrue(np.all(np.diff(col) >= 0), "cumulative counter decreased")
         self.assertTrue(np.array_equal(Bnow, B0 - Blost + Bform))
         # (series.dat holds 6 significant digits)
-        self.assertTrue(np.allclose(s["Mb"], Blost / B0[0], rtol=1e-5, atol=1e-6))
+        self.assertTrue(np.allclose(s["Mb_every"], Blost / B0[0], rtol=1e-5, atol=1e-6))
+        self.assertTrue(np.allclose(s["Mb_net"], (B0[0] - Bnow) / B0[0], rtol=1e-5, atol=1e-6))
+        self.assertTrue(np.all(s["Mb_net"] <= s["Mb_initial"] + 1e-6))
+        self.assertTrue(np.all(s["Mb_initial"] <= s["Mb_every"] + 1e-6))
         self.assertTrue(np.allclose(s["Me"], Plost / Nwet0[0], rtol=1e-5, atol=1e-6))
         self.assertTrue(np.all(s["Nin"] <= NAGG))
 

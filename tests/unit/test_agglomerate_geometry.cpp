@@ -205,3 +205,35 @@ TEST(Ellipsoid, UniformEllipsoidAxesAndElongation)
   EXPECT_NEAR(elongation(l, D), 0.0, 1e-14);
   EXPECT_EQ(elongation(0.0, 0.0), 0.0);
 }
+
+// Bonds A..J at the start (10).  A, B, C, D break (4 losses); A forms again, breaks
+// again, forms again (2 formations, 1 loss); a new bond X forms and breaks (1 formation,
+// 1 loss).  Losses 6, formations 3, bonds now 10 - 6 + 3 = 7 (A, E..J); initial bonds
+// that do not exist now: B, C, D.
+TEST(Breakage, ThreeReadingsOfOneHistory)
+{
+  const long long nbond0 = 10, losses = 6, initial_lost = 3, now = 10 - 6 + 3;
+  const Breakage b = breakage(nbond0, losses, initial_lost, now);
+  EXPECT_DOUBLE_EQ(b.every, 0.6);
+  EXPECT_DOUBLE_EQ(b.initial, 0.3);
+  EXPECT_DOUBLE_EQ(b.net, 0.3);
+  // more bonds formed than lost: the net loss is negative, the others are not
+  const Breakage g = breakage(4LL, 1LL, 1LL, 6LL);
+  EXPECT_DOUBLE_EQ(g.net, -0.5);
+  EXPECT_DOUBLE_EQ(g.initial, 0.25);
+  // without re-formation the three coincide
+  const Breakage c = breakage(8LL, 2LL, 2LL, 6LL);
+  EXPECT_EQ(c.every, c.initial);
+  EXPECT_EQ(c.every, c.net);
+  const Breakage z = breakage(0LL, 0LL, 0LL, 3LL);
+  EXPECT_EQ(z.every + z.initial + z.net, 0.0);
+}
+
+TEST(Breakage, BondsPresent)
+{
+  const long init[3] = {7, 12, 30};
+  const long now[4] = {30, 5, 7, 99};
+  EXPECT_EQ(bonds_present(init, 3, now, 4), 2);
+  EXPECT_EQ(bonds_present(init, 3, now, 0), 0);
+  EXPECT_EQ(bonds_present(init, 0, now, 4), 0);
+}
