@@ -7,6 +7,9 @@
 #     that was stopped (killed, out of time) continues from its newest complete
 #     checkpoint when it is run again, instead of from the start;
 #   MAXSTEPS=M: stop after M steps of this invocation (a batch time limit), resumable.
+#   DRYRUN=1: print the LAMMPS command line (paths resolved) and exit, running nothing.
+# Paths in the points (-var bed, -var out) that are not absolute are relative to DIR, as
+# sweep.py writes them: they are resolved there, whatever the current directory.
 # Exit status: 0 finished, 3 stopped and resumable, 1 failed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -20,7 +23,21 @@ PLUGIN=${CAPILLARY_PLUGIN:-$PLUGIN_BUILD/capillaryplugin.so}
 spec=$(grep -v '^#' "$dir/points.txt" | sed -n "${line}p")
 [ -n "$spec" ] || { echo "run-point: no line $line in $dir/points.txt" >&2; exit 1; }
 name=${spec%% *}; vars=${spec#* }
-out=$(cd "$dir" && pwd)/$name
+sweepdir=$(cd "$dir" && pwd)
+# the path variables (sweep.py PATH_VARS) resolved against the sweep's folder
+read -r -a words <<< "$vars"
+for ((k = 0; k + 2 < ${#words[@]}; k++)); do
+  if [ "${words[k]}" = -var ] && { [ "${words[k+1]}" = bed ] || [ "${words[k+1]}" = out ]; } \
+     && [ "${words[k+2]:0:1}" != / ]; then
+    words[k+2]=$sweepdir/${words[k+2]}
+  fi
+done
+vars="${words[*]}"
+out=$sweepdir/$name
+if [ "${DRYRUN:-0}" = 1 ]; then
+  echo "run-point: $name: $LMP -in in.shear -var plugin $PLUGIN $vars (in $here/examples/agglomerate-shear)"
+  exit 0
+fi
 mkdir -p "$out"
 load=1
 [[ " $vars " == *" -var load 0 "* ]] && load=0

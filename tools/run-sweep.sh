@@ -7,6 +7,8 @@
 # With CHECKPOINT=N (steps) a point that is stopped continues from its last checkpoint
 # when the runner is started again (tools/run-point.sh); MAXSTEPS=M stops each point
 # after M steps of one invocation.
+# Paths in the points are relative to DIR (tools/run-point.sh resolves them there), so a
+# clone elsewhere runs the same points from any current directory.
 # Run one runner per DIR at a time; KEEP_CLAIMS=1 adds workers to a runner that is
 # already going (its claims are kept, so the new workers take other points).
 #   bash tools/run-sweep.sh DIR [JOBS]

@@ -5,7 +5,8 @@ analysis of their outputs (SPEC sections 5-7).
                      [--time T] [--perturb 0,1,2] [--append] [--extra "-var kn 1e5 ..."]
       writes DIR/points.txt (one line per run: name and its deck variables, for job
       schedulers: tools/run-point.sh DIR LINE), and the same points as LAMMPS include
-      files DIR/count.in and DIR/p<NN>.in for the partition deck in.sweep.
+      files DIR/count.in and DIR/p<NN>.in for the partition deck in.sweep.  Paths (the
+      prepared bed, each point's output folder) are written relative to DIR.
   sweep.py refit RESDIR
       the scaling fits and figures again from RESDIR/results.csv (after a change of
       the fits, when the runs themselves are no longer at hand).
@@ -51,16 +52,28 @@ def steps_per_strain(I, dt=None):
     return D_NOMINAL * math.sqrt(RHO / SIGMA) / (I * (dt or DT))
 
 
+# deck variables that hold paths: in points.txt and p<NN>.in relative to the sweep's
+# folder (tools/run-point.sh and in.sweep resolve them there), so that a clone elsewhere
+# reruns the sweep
+PATH_VARS = ("bed", "out")
+
+
+def relative_to(d, path):
+    """path (absolute, or relative to the current directory) relative to folder d."""
+    return os.path.relpath(os.path.abspath(path), os.path.abspath(d))
+
+
 def read_points(d):
     """The points already in DIR/points.txt: [(name, variables string)]."""
     f = os.path.join(d, "points.txt")
     if not os.path.isfile(f):
         return []
     out = []
-    for line in open(f):
-        if line.strip() and not line.startswith("#"):
-            name, _, rest = line.strip().partition(" ")
-            out.append((name, rest))
+    with open(f) as lines:
+        for line in lines:
+            if line.strip() and not line.startswith("#"):
+                name, _, rest = line.strip().partition(" ")
+                out.append((name, rest))
     return out
 
 
@@ -98,13 +111,13 @@ def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None, duration=
             out_vars += f" -var duration {duration:.6g}"
         if k:
             out_vars += f" -var perturb {k}"
-        specs.append((None, f"{out_vars} -var bed {bed} {extra}".rstrip()))
+        specs.append((None, f"{out_vars} -var bed {relative_to(d, bed)} {extra}".rstrip()))
     width = len(str(len(specs)))    # as the uloop variable's "pad" option numbers them
     named = []
     for n, (name, rest) in enumerate(specs, 1):
         new = f"p{n:0{width}d}"
         if name is None:
-            rest = f"{rest} -var out {os.path.join(os.path.abspath(d), new)}"
+            rest = f"{rest} -var out {new}"
         elif name != new:
             sys.exit(f"sweep.py: {d}/points.txt numbers its points differently ({name}); "
                      "append to a sweep written by this version")
@@ -125,6 +138,9 @@ def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None, duration=
             for var in ("duration", "perturb"):
                 v.setdefault(var, "0")
             for var, val in v.items():
+                # in.sweep includes this file with ${points} = the sweep's folder
+                if var in PATH_VARS and not os.path.isabs(val):
+                    val = "${points}/" + val
                 f.write(f"variable {var} delete\nvariable {var} index {val}\n")
     return pts
 
@@ -230,7 +246,8 @@ def main(argv=None):
     p.add_argument("--xi", default=",".join(map(str, DEFAULT_XI)))
     p.add_argument("--strain", type=float, default=4.0)
     p.add_argument("--max-steps", type=float, default=6e5)
-    p.add_argument("--bed", default=None, help="prepared agg.restart (default DIR/agg.restart)")
+    p.add_argument("--bed", default=None,
+                   help="prepared agg.restart (default DIR/agg.restart); written relative to DIR")
     p.add_argument("--extra", default="", help="more deck variables for every point")
     p.add_argument("--dt", type=float, default=None, help="time step if not the study's (for the step count)")
     p.add_argument("--time", type=float, default=None,
@@ -251,7 +268,7 @@ def main(argv=None):
     if args.cmd == "analyse":
         agg_analysis.set_readings(args)
     if args.cmd == "points":
-        bed = args.bed or os.path.join(os.path.abspath(args.dir), "agg.restart")
+        bed = args.bed or os.path.join(args.dir, "agg.restart")
         pts = make_points(args.dir, [float(x) for x in args.I.split(",")],
                           [float(x) for x in args.xi.split(",")], args.strain, args.max_steps,
                           bed, args.extra, args.dt, args.time,

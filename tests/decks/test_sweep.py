@@ -489,5 +489,84 @@ class Readings(unittest.TestCase):
         self.assertEqual(r["K_b_ti"], r["K_b_every_ti"])
 
 
+class RelativePaths(unittest.TestCase):
+    """Points files hold paths relative to the sweep's folder, never absolute ones, so that
+    a clone elsewhere reruns them; run-point.sh resolves them against that folder from any
+    current directory."""
+
+    def words(self, spec):
+        return spec.split()
+
+    def test_written_relative_and_resolved(self):
+        root = tempfile.mkdtemp(prefix="captest-relpaths-")
+        self.addCleanup(shutil.rmtree, root)
+        os.makedirs(os.path.join(root, "beds"))
+        os.makedirs(os.path.join(root, "elsewhere"))
+        bed = os.path.join(root, "beds", "agg.restart")
+        open(bed, "w").close()
+        # written from the folder above, the bed and the sweep given relative to it
+        p = subprocess.run([sys.executable, SWEEP, "points", os.path.join("runs", "s1"), "--I", "0.1,0.2",
+                            "--xi", "2", "--strain", "0.3", "--bed", os.path.join("beds", "agg.restart")],
+                           cwd=root, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self.assertEqual(p.returncode, 0, p.stdout)
+        d = os.path.join(root, "runs", "s1")
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import sweep
+        pts = sweep.read_points(d)
+        self.assertEqual(len(pts), 2)
+        for name, spec in pts:
+            w = self.words(spec)
+            self.assertFalse([x for x in w if os.path.isabs(x)], spec)
+            self.assertNotIn(root, spec)
+            v = sweep.point_vars(spec)
+            self.assertEqual(v["bed"], os.path.join("..", "..", "beds", "agg.restart"))
+            self.assertEqual(v["out"], name)
+            # in.sweep includes p<NN>.in with ${points} = the sweep's folder
+            with open(os.path.join(d, f"{name}.in")) as f:
+                inc = f.read()
+            self.assertNotIn(root, inc)
+            self.assertIn(f"variable bed index ${{points}}/{v['bed']}\n", inc)
+            self.assertIn(f"variable out index ${{points}}/{name}\n", inc)
+        # run-point.sh from another folder, the sweep given relative to it: a dry run
+        for line, (name, _) in enumerate(pts, 1):
+            p = subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"),
+                                os.path.join("..", "runs", "s1"), str(line)],
+                               cwd=os.path.join(root, "elsewhere"), stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True, env=dict(os.environ, DRYRUN="1"))
+            self.assertEqual(p.returncode, 0, p.stdout)
+            w = p.stdout.split()
+            got = {w[k + 1]: w[k + 2] for k in range(len(w) - 2) if w[k] == "-var"}
+            self.assertTrue(os.path.isabs(got["bed"]) and os.path.isabs(got["out"]), p.stdout)
+            self.assertEqual(os.path.realpath(got["bed"]), os.path.realpath(bed))
+            self.assertEqual(os.path.realpath(got["out"]), os.path.realpath(os.path.join(d, name)))
+            self.assertFalse(os.path.exists(os.path.join(d, name)), "a dry run made the output folder")
+
+    def test_committed_sweeps(self):
+        """The committed points files name their beds relative to their folders (each bed's
+        checksum file is there: the bed itself is not committed) and their outputs as the
+        point's own folder."""
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import sweep
+        found = 0
+        for sub in ("fixed-time", "size-effect"):
+            d = os.path.join(SCENE, "sweeps", sub)
+            if not os.path.isfile(os.path.join(d, "points.txt")):
+                continue
+            for name, spec in sweep.read_points(d):
+                found += 1
+                self.assertFalse([x for x in spec.split() if os.path.isabs(x)], spec)
+                v = sweep.point_vars(spec)
+                self.assertEqual(v["out"], name)
+                self.assertTrue(os.path.isfile(os.path.join(d, v["bed"] + ".md5")), (sub, name, v["bed"]))
+                inc = os.path.join(d, f"{name}.in")
+                if os.path.isfile(inc):
+                    with open(inc) as f:
+                        text = f.read()
+                    self.assertIn(f"variable bed index ${{points}}/{v['bed']}\n", text)
+                    self.assertIn(f"variable out index ${{points}}/{name}\n", text)
+        if not found:
+            self.skipTest("no committed sweep")
+
+
 if __name__ == "__main__":
     unittest.main()
