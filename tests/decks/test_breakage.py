@@ -11,7 +11,8 @@ a formed one overlaps).  From that sequence the test counts by hand the losses, 
 initial bonds that no longer exist and the bonds now, and so the three readings, and
 computes the agglomerate's axes with numpy; the fix must give them exactly (the same
 integer ratios), on 1, 2 and 4 ranks (the ring straddles the subdomain boundaries and
-sphere 1 crosses one), across a restart, and after the atom IDs are renumbered."""
+sphere 1 crosses one), across a restart, and after the atom IDs are renumbered.  With
+pair_style ... formation none the same moves form no bond, and the readings coincide."""
 import math
 import os
 import tempfile
@@ -61,16 +62,18 @@ def stages():
          set()),
         ("1 pulled away from 2 again", {1: away}, {bond(1, 2)}, set()),
         ("1 back: 1-2 forms again", {1: p1}, set(), {bond(1, 2)}),
-        # the ring opens into the chain 5-6-1-2-3: still one agglomerate
+        # the ring opens into the chain 5-6-1-2-3: still one agglomerate (without formation
+        # 1-2 is open too, and 2-3 leaves with 4)
         ("4 pulled out: 3-4, 4-5 break, 4 leaves and is drained", {4: out4},
          {bond(3, 4), bond(4, 5)}, set()),
     ]
 
 
-def expected():
+def expected(formation=True):
     """The sequence counted by hand: per output (start, then after each stage) the bonds
     now, losses, formations, initial bonds lost, members, the three readings, and the
-    positions of the members."""
+    positions of the members.  formation=False (pair_style ... formation none): no bond
+    forms after the start, and a bond that does not exist cannot break."""
     pos = ring_positions()
     initial = {bond(k, k % 6 + 1) for k in range(1, 7)}
     now, members = set(initial), set(range(1, 7))
@@ -79,7 +82,7 @@ def expected():
     rows = []
 
     def snapshot():
-        rows.append({"nbond": len(now), "lost": losses, "formed": formed,
+        rows.append({"nbond": len(now), "lost": losses, "formed": formed, "nlost": 6 - len(members),
                      "lost0": len(initial - now), "nagg": len(members),
                      "Mb_every": losses / n0, "Mb_initial": len(initial - now) / n0,
                      "Mb_net": (n0 - len(now)) / n0,
@@ -88,12 +91,29 @@ def expected():
     snapshot()
     for _, moves, broken, new in stages():
         pos.update(moves)
-        assert broken <= now and not (new & now)
+        assert formation is False or (broken <= now and not (new & now))
+        broken = broken & now
+        new = new if formation else set()
         now = (now - broken) | new
         losses += len(broken)
         formed += len(new)
-        # a sphere left with no bond has left the agglomerate
-        members = {k for k in members if any(k in b for b in now)}
+        # the agglomerate: the largest component of the members' bonds (ties: the one with
+        # the lowest ID); the others leave, and their bonds are drained (drain yes)
+        comps, left = [], set(members)
+        while left:
+            comp, todo = set(), [min(left)]
+            while todo:
+                k = todo.pop()
+                if k in comp:
+                    continue
+                comp.add(k)
+                todo += [j for b in now if k in b for j in b if j not in comp]
+            comps.append(comp)
+            left -= comp
+        members = max(comps, key=lambda c: (len(c), -min(c)))
+        drained = {b for b in now if not b <= members}
+        now -= drained
+        losses += len(drained)
         snapshot()
     return rows
 
@@ -118,7 +138,7 @@ def move_cmds(moves, pos):
     return cmds
 
 
-def setup_deck(agg_kw="", processors="", far_atom=False):
+def setup_deck(agg_kw="", processors="", far_atom=False, pair_kw=""):
     """Creates the ring (IDs 1-6, or 2-7 after a dry far atom with ID 1)."""
     atoms = ([np.array([0.001, 0.001, 0.001])] if far_atom else []) + list(ring_positions().values())
     off = 1 if far_atom else 0
@@ -142,7 +162,7 @@ set group wet d_liquid {LIQ}
 {"group far id 1" if far_atom else ""}
 neighbor {0.4 * D} bin
 neigh_modify every 1 delay 0 check yes
-pair_style granular/capillary
+pair_style granular/capillary {pair_kw}
 {ta.PAIR}
 timestep 5e-7
 """ + agg_block(agg_kw)
@@ -165,14 +185,14 @@ def stage_cmds(first, last, pos):
 
 
 class KnownSequence(ct.DeckTest):
-    def run_sequence(self, agg_kw="", nprocs=1, processors=""):
+    def run_sequence(self, agg_kw="", nprocs=1, processors="", pair_kw=""):
         pos = ring_positions()
         body = "run 20\n" + ta.report() + stage_cmds(0, len(stages()), pos)
-        out, _ = ct.run(setup_deck(agg_kw, processors) + body, nprocs=nprocs)
+        out, _ = ct.run(setup_deck(agg_kw, processors, pair_kw=pair_kw) + body, nprocs=nprocs)
         return ta.parse(out)
 
-    def check(self, rows, reading="initial"):
-        exp = expected()
+    def check(self, rows, reading="initial", formation=True):
+        exp = expected(formation)
         self.assertEqual(len(rows), len(exp))
         n0 = 6
         l0, d0 = axes(exp[0]["pos"])
@@ -181,8 +201,8 @@ class KnownSequence(ct.DeckTest):
             what = "start" if k == 0 else names[k - 1]
             with self.subTest(stage=what):
                 self.assertEqual(r["nbond0"], n0)
-                for key in ("nbond", "lost", "formed", "lost0", "nagg", "Mb_every", "Mb_initial",
-                            "Mb_net"):
+                for key in ("nbond", "lost", "formed", "lost0", "nagg", "nlost", "Mb_every",
+                            "Mb_initial", "Mb_net"):
                     self.assertEqual(r[key], e[key], key)
                 self.assertEqual(r["Mb"], e["Mb_" + reading], f"f_agg[8] gives {reading}")
                 self.assertEqual(r["nbond"], r["nbond0"] - r["lost"] + r["formed"])
@@ -194,10 +214,17 @@ class KnownSequence(ct.DeckTest):
                 self.assertRel(r["D0"], d0, 1e-12)
                 self.assertRel(r["Mg"], math.log(l / d), 1e-10)
                 self.assertRel(r["Mg0"], math.log(l / d0), 1e-10)
-        # the sequence tells the readings apart: not all equal at some output
-        self.assertTrue(any(len({e["Mb_every"], e["Mb_initial"], e["Mb_net"]}) == 3 for e in exp))
-        # sphere 4 left: one particle lost, and the geometry lost a member
-        self.assertEqual(rows[-1]["nlost"], 1)
+        # with formation the sequence tells the readings apart (not all equal at some output);
+        # without, they are one number
+        distinct = [len({e["Mb_every"], e["Mb_initial"], e["Mb_net"]}) for e in exp]
+        if formation:
+            self.assertIn(3, distinct)
+        else:
+            self.assertEqual(set(distinct), {1})
+            self.assertEqual(rows[-1]["formed"], 0)
+        # particles left (sphere 4; without formation 2 and 3 too, cut off by 1-2): the
+        # geometry lost members
+        self.assertEqual(rows[-1]["nlost"], 1 if formation else 3)
         self.assertNotEqual(rows[-1]["D"], rows[-1]["D0"])
 
     def test_geometry_of_the_stages(self):
@@ -227,6 +254,14 @@ class KnownSequence(ct.DeckTest):
                             ("breakage every", "every"), ("breakage net", "net")):
             with self.subTest(keyword=kw):
                 self.check(self.run_sequence(kw), reading)
+
+    def test_no_formation(self):
+        """pair_style ... formation none (the study's set-up): the same moves form no bond,
+        so the three readings coincide at every output, serial and on 2 ranks."""
+        for npr, grid in ((1, ""), (2, "processors 2 1 1")):
+            with self.subTest(ranks=npr):
+                self.check(self.run_sequence(nprocs=npr, processors=grid, pair_kw="formation none"),
+                           formation=False)
 
     def test_mpi_2_and_4_ranks(self):
         for npr, grid in ((2, "processors 2 1 1"), (4, "processors 2 2 1")):
