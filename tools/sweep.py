@@ -5,15 +5,18 @@ analysis of their outputs (SPEC sections 5-7).
                      [--time T] [--perturb 0,1,2] [--append] [--extra "-var kn 1e5 ..."]
       writes DIR/points.txt (one line per run: name and its deck variables, for job
       schedulers: tools/run-point.sh DIR LINE), and the same points as LAMMPS include
-      files DIR/count.in and DIR/p<NN>.in for the partition deck in.sweep.
+      files DIR/count.in and DIR/p<NN>.in for the partition deck in.sweep.  Paths (the
+      prepared bed, each point's output folder) are written relative to DIR.
   sweep.py refit RESDIR
       the scaling fits and figures again from RESDIR/results.csv (after a change of
       the fits, when the runs themselves are no longer at hand).
-  sweep.py analyse DIR [--results RESDIR]
+  sweep.py analyse DIR [--results RESDIR] [--mb initial|every|net] [--mg D|D0]
       reads every point's series.dat (tools/agg_analysis.py), computes I, xi and the
       normalised rates K t_i with their errors, flags runs that dispersed at once, runs
       the scaling analysis (tools/scaling.py) and writes RESDIR/results.csv,
-      results.md, fits.json, rates.png, collapse.png, phase_diagram.png.
+      results.md, fits.json, rates.png, collapse.png, phase_diagram.png.  The fits use
+      the reading of M_b and M_g given by --mb and --mg (doc/fix_agglomerate.rst); the
+      table also has K t_i of every reading.
 
 Points are given as target I (the wall velocity follows from the measured h and <d>)
 and target xi (gamma_s = xi sigma_p <d>_nominal / pi with <d>_nominal = 1.5 d_min, the
@@ -49,16 +52,28 @@ def steps_per_strain(I, dt=None):
     return D_NOMINAL * math.sqrt(RHO / SIGMA) / (I * (dt or DT))
 
 
+# deck variables that hold paths: in points.txt and p<NN>.in relative to the sweep's
+# folder (tools/run-point.sh and in.sweep resolve them there), so that a clone elsewhere
+# reruns the sweep
+PATH_VARS = ("bed", "out")
+
+
+def relative_to(d, path):
+    """path (absolute, or relative to the current directory) relative to folder d."""
+    return os.path.relpath(os.path.abspath(path), os.path.abspath(d))
+
+
 def read_points(d):
     """The points already in DIR/points.txt: [(name, variables string)]."""
     f = os.path.join(d, "points.txt")
     if not os.path.isfile(f):
         return []
     out = []
-    for line in open(f):
-        if line.strip() and not line.startswith("#"):
-            name, _, rest = line.strip().partition(" ")
-            out.append((name, rest))
+    with open(f) as lines:
+        for line in lines:
+            if line.strip() and not line.startswith("#"):
+                name, _, rest = line.strip().partition(" ")
+                out.append((name, rest))
     return out
 
 
@@ -96,13 +111,13 @@ def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None, duration=
             out_vars += f" -var duration {duration:.6g}"
         if k:
             out_vars += f" -var perturb {k}"
-        specs.append((None, f"{out_vars} -var bed {bed} {extra}".rstrip()))
+        specs.append((None, f"{out_vars} -var bed {relative_to(d, bed)} {extra}".rstrip()))
     width = len(str(len(specs)))    # as the uloop variable's "pad" option numbers them
     named = []
     for n, (name, rest) in enumerate(specs, 1):
         new = f"p{n:0{width}d}"
         if name is None:
-            rest = f"{rest} -var out {os.path.join(os.path.abspath(d), new)}"
+            rest = f"{rest} -var out {new}"
         elif name != new:
             sys.exit(f"sweep.py: {d}/points.txt numbers its points differently ({name}); "
                      "append to a sweep written by this version")
@@ -123,6 +138,9 @@ def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None, duration=
             for var in ("duration", "perturb"):
                 v.setdefault(var, "0")
             for var, val in v.items():
+                # in.sweep includes this file with ${points} = the sweep's folder
+                if var in PATH_VARS and not os.path.isabs(val):
+                    val = "${points}/" + val
                 f.write(f"variable {var} delete\nvariable {var} index {val}\n")
     return pts
 
@@ -152,12 +170,53 @@ def collect(d, steady=1.0):
         row["Mg_end"], row["Mb_end"], row["Me_end"] = (float(s["Mg"][-1]), float(s["Mb"][-1]),
                                                        float(s["Me"][-1]))
         row["Fn"], row["Ft"] = r["Fn"], r["Ft"]
+        row.update(reading_columns(r))
         rows.append(row)
     return rows
 
 
+def reading_columns(r):
+    """K t_i of every reading of M_b and of M_g with D and D0 (nan where the series has no
+    such column), and the readings the fits used, from an agg_analysis.analyse result."""
+    row = {}
+    for m, readings in (("b", agg_analysis.MB_READINGS), ("g", agg_analysis.MG_READINGS)):
+        for x in readings:
+            f = r.get(f"K_{m}_{x}_ti")
+            row[f"K{m}_{x}_ti"] = float(f.slope) if f else float("nan")
+            row[f"K{m}_{x}_ti_err"] = float(f.slope_err) if f else float("nan")
+    row["Mb_reading"], row["Mg_reading"] = r["mb_reading"], r["mg_reading"]
+    return row
+
+
+def readings_table(rows, window=None):
+    """Markdown: per run (and window, the rows' key `window` if given) K_b t_i of the three
+    readings of M_b and K_g t_i with D and with D0, with their standard errors ('–' where
+    the series has no such column), and the readings the fits used."""
+    def cell(r, k):
+        y, e = r.get(k, float("nan")), r.get(k + "_err", float("nan"))
+        return "–" if not math.isfinite(y) else f"{y:.3g} ± {e:.1g}"
+    head = ["run"] + (["window"] if window else []) + ["I", "ξ"]
+    head += [f"K_b t_i, {x}" for x in agg_analysis.MB_READINGS]
+    head += [f"K_g t_i, {x}" for x in agg_analysis.MG_READINGS] + ["fits use"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [r["name"]] + ([str(r[window])] if window else []) + [f"{r['I']:.3g}", f"{r['xi']:.3g}"]
+        cells += [cell(r, f"Kb_{x}_ti") for x in agg_analysis.MB_READINGS]
+        cells += [cell(r, f"Kg_{x}_ti") for x in agg_analysis.MG_READINGS]
+        cells.append(f"M_b {r['Mb_reading']}, M_g {r['Mg_reading']}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return ("K t_i of every reading of M_b (initial bonds lost, every loss, net loss) and of "
+            "M_g (with the current D, with D0), doc/fix_agglomerate.rst; '–': not in the series "
+            "(written before the readings were output).\n\n" + "\n".join(lines) + "\n")
+
+
 COLUMNS = ["name", "I", "xi", "strain", "steady_from", "dispersed", "Kg_ti", "Kg_ti_err",
            "Kb_ti", "Kb_ti_err", "Ke_ti", "Ke_ti_err", "Mg_end", "Mb_end", "Me_end", "Fn", "Ft"]
+# after the columns of older tables, so that those keep their layout
+COLUMNS += [f"Kb_{x}_ti{e}" for x in agg_analysis.MB_READINGS for e in ("", "_err")]
+COLUMNS += [f"Kg_{x}_ti{e}" for x in agg_analysis.MG_READINGS for e in ("", "_err")]
+COLUMNS += ["Mb_reading", "Mg_reading"]
+TEXT_COLUMNS = ("name", "Mb_reading", "Mg_reading")
 
 
 def read_table(path):
@@ -168,7 +227,7 @@ def read_table(path):
         for r in csv.DictReader(f):
             row = {}
             for k, v in r.items():
-                if k == "name":
+                if k in TEXT_COLUMNS:
                     row[k] = v
                 elif k == "dispersed":
                     row[k] = v == "True"
@@ -187,7 +246,8 @@ def main(argv=None):
     p.add_argument("--xi", default=",".join(map(str, DEFAULT_XI)))
     p.add_argument("--strain", type=float, default=4.0)
     p.add_argument("--max-steps", type=float, default=6e5)
-    p.add_argument("--bed", default=None, help="prepared agg.restart (default DIR/agg.restart)")
+    p.add_argument("--bed", default=None,
+                   help="prepared agg.restart (default DIR/agg.restart); written relative to DIR")
     p.add_argument("--extra", default="", help="more deck variables for every point")
     p.add_argument("--dt", type=float, default=None, help="time step if not the study's (for the step count)")
     p.add_argument("--time", type=float, default=None,
@@ -203,9 +263,12 @@ def main(argv=None):
     a.add_argument("--results", default=None)
     a.add_argument("--nboot", type=int, default=100)
     a.add_argument("--steady", type=float, default=1.0, help="strain where the rate fits start")
+    agg_analysis.add_reading_options(a)
     args = ap.parse_args(argv)
+    if args.cmd == "analyse":
+        agg_analysis.set_readings(args)
     if args.cmd == "points":
-        bed = args.bed or os.path.join(os.path.abspath(args.dir), "agg.restart")
+        bed = args.bed or os.path.join(args.dir, "agg.restart")
         pts = make_points(args.dir, [float(x) for x in args.I.split(",")],
                           [float(x) for x in args.xi.split(",")], args.strain, args.max_steps,
                           bed, args.extra, args.dt, args.time,
@@ -223,6 +286,8 @@ def main(argv=None):
         if not rows:
             sys.exit(f"no point outputs (p*/series.dat) in {args.dir}")
         scaling.write_table(rows, res, COLUMNS)
+        with open(os.path.join(res, "readings.md"), "w") as f:
+            f.write(readings_table(rows))
         print(f"{len(rows)} runs ({sum(r['dispersed'] for r in rows)} dispersed at once); "
               f"table in {res}/results.csv and results.md")
     try:

@@ -409,5 +409,164 @@ class SizeEffect(unittest.TestCase):
         self.assertTrue(os.path.isfile(os.path.join(d, "results", "size_effect.png")))
 
 
+class Readings(unittest.TestCase):
+    """The readings of M_b and M_g in the analysis (agg_analysis.py): a series with the
+    columns of every reading fits each with its own slope and uses the chosen one (default:
+    initial bonds lost; --mb, --mg); a series written before the readings existed (the
+    committed run p11) is read with M_b counted at every loss, the net loss from its bond
+    counts and M_g with D0 from its l and D columns."""
+
+    def setUp(self):
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import agg_analysis
+        self.aa = agg_analysis
+        self.addCleanup(setattr, agg_analysis, "MB", agg_analysis.MB)
+        self.addCleanup(setattr, agg_analysis, "MG", agg_analysis.MG)
+
+    def test_new_series(self):
+        import numpy as np
+        aa = self.aa
+        d = tempfile.mkdtemp(prefix="captest-readings-")
+        self.addCleanup(shutil.rmtree, d)
+        n, gdot, h, v = 50, 4.0, 0.02, 0.08          # v / h = gdot
+        t = np.linspace(0.0, 2.0, n)
+        slopes = {"Mb_initial": 0.03, "Mb_every": 0.09, "Mb_net": 0.01, "Mg": 0.05, "Mg_D0": 0.07}
+        cols = {"strain_now": gdot * t, "h": np.full(n, h), "davg": np.full(n, 1e-3),
+                "gdot": np.full(n, gdot), "I": np.full(n, 0.01), "xi": np.full(n, 2.0),
+                "Pavg": np.full(n, 140.0), "tauavg": np.full(n, 40.0), "vtop": np.full(n, v),
+                "Fn": np.ones(n), "Ft": np.ones(n), "ncl": np.ones(n), "Me": 0.02 * t,
+                "Nwet0": np.full(n, 300.0), "B0": np.full(n, 800.0), "Bnow": np.full(n, 700.0),
+                "ell": np.full(n, 0.01), "Dagg": np.full(n, 0.009)}
+        for k, a in slopes.items():
+            cols[k] = a * t
+        cols["Mb"] = cols["Mb_initial"]              # f_agg[8], the fix's default
+        names = list(cols)
+        with open(os.path.join(d, "series.dat"), "w") as f:
+            f.write("# Time-averaged data\n# TimeStep " + " ".join("v_" + k for k in names) + "\n")
+            for k in range(n):
+                f.write(f"{k * 100} " + " ".join(repr(float(cols[c][k])) for c in names) + "\n")
+        r = aa.analyse(d, start=0.0)
+        self.assertEqual((r["mb_reading"], r["mg_reading"]), ("initial", "D"))
+        for x in aa.MB_READINGS:
+            self.assertAlmostEqual(r[f"K_b_{x}_ti"].slope, slopes[f"Mb_{x}"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_D0_ti"].slope, slopes["Mg_D0"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_D_ti"].slope, slopes["Mg"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_b_ti"].slope, slopes["Mb_initial"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_ti"].slope, slopes["Mg"] / gdot, places=12)
+        # the command-line choice
+        import argparse
+        ap = argparse.ArgumentParser()
+        aa.add_reading_options(ap)
+        aa.set_readings(ap.parse_args(["--mb", "every", "--mg", "D0"]))
+        r = aa.analyse(d, start=0.0)
+        self.assertEqual((r["mb_reading"], r["mg_reading"]), ("every", "D0"))
+        self.assertAlmostEqual(r["K_b_ti"].slope, slopes["Mb_every"] / gdot, places=12)
+        self.assertAlmostEqual(r["K_g_ti"].slope, slopes["Mg_D0"] / gdot, places=12)
+        self.assertIn("K_b t_i by reading of M_b: initial 0.0075", aa.summary_text(r))
+
+    def test_older_series(self):
+        import numpy as np
+        aa = self.aa
+        path = os.path.join(SCENE, "sweeps", "fixed-time", "p11", "series.dat")
+        if not os.path.isfile(path + ".gz"):
+            self.skipTest("the committed run p11 is not there")
+        s = aa.read_series(path)
+        self.assertNotIn("Mb_initial", s)
+        self.assertEqual(aa.mb_used(s), "every")
+        import gzip
+        with gzip.open(path + ".gz", "rt") as f:
+            names = [l for l in f if l.startswith("# TimeStep")][0][1:].split()
+        raw = np.loadtxt(path + ".gz", comments="#", ndmin=2)
+        col = {n: raw[:, k] for k, n in enumerate(names)}
+        np.testing.assert_array_equal(s["Mb"], col["v_Mb"])
+        np.testing.assert_array_equal(s["Mb_every"], col["v_Mb"])
+        np.testing.assert_allclose(s["Mb_net"], (col["v_B0"] - col["v_Bnow"]) / col["v_B0"], rtol=1e-15)
+        np.testing.assert_allclose(s["Mg_D0"], np.log(col["v_ell"] / col["v_Dagg"][0]), rtol=1e-12)
+        # at the first analysis D = D0
+        self.assertAlmostEqual(s["Mg_D0"][0], col["v_Mg"][0], delta=2e-5)
+        r = aa.analyse(os.path.dirname(path), start=0.0, series=s)
+        self.assertNotIn("K_b_initial_ti", r)
+        self.assertEqual(r["K_b_ti"], r["K_b_every_ti"])
+
+
+class RelativePaths(unittest.TestCase):
+    """Points files hold paths relative to the sweep's folder, never absolute ones, so that
+    a clone elsewhere reruns them; run-point.sh resolves them against that folder from any
+    current directory."""
+
+    def words(self, spec):
+        return spec.split()
+
+    def test_written_relative_and_resolved(self):
+        root = tempfile.mkdtemp(prefix="captest-relpaths-")
+        self.addCleanup(shutil.rmtree, root)
+        os.makedirs(os.path.join(root, "beds"))
+        os.makedirs(os.path.join(root, "elsewhere"))
+        bed = os.path.join(root, "beds", "agg.restart")
+        open(bed, "w").close()
+        # written from the folder above, the bed and the sweep given relative to it
+        p = subprocess.run([sys.executable, SWEEP, "points", os.path.join("runs", "s1"), "--I", "0.1,0.2",
+                            "--xi", "2", "--strain", "0.3", "--bed", os.path.join("beds", "agg.restart")],
+                           cwd=root, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self.assertEqual(p.returncode, 0, p.stdout)
+        d = os.path.join(root, "runs", "s1")
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import sweep
+        pts = sweep.read_points(d)
+        self.assertEqual(len(pts), 2)
+        for name, spec in pts:
+            w = self.words(spec)
+            self.assertFalse([x for x in w if os.path.isabs(x)], spec)
+            self.assertNotIn(root, spec)
+            v = sweep.point_vars(spec)
+            self.assertEqual(v["bed"], os.path.join("..", "..", "beds", "agg.restart"))
+            self.assertEqual(v["out"], name)
+            # in.sweep includes p<NN>.in with ${points} = the sweep's folder
+            with open(os.path.join(d, f"{name}.in")) as f:
+                inc = f.read()
+            self.assertNotIn(root, inc)
+            self.assertIn(f"variable bed index ${{points}}/{v['bed']}\n", inc)
+            self.assertIn(f"variable out index ${{points}}/{name}\n", inc)
+        # run-point.sh from another folder, the sweep given relative to it: a dry run
+        for line, (name, _) in enumerate(pts, 1):
+            p = subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"),
+                                os.path.join("..", "runs", "s1"), str(line)],
+                               cwd=os.path.join(root, "elsewhere"), stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True, env=dict(os.environ, DRYRUN="1"))
+            self.assertEqual(p.returncode, 0, p.stdout)
+            w = p.stdout.split()
+            got = {w[k + 1]: w[k + 2] for k in range(len(w) - 2) if w[k] == "-var"}
+            self.assertTrue(os.path.isabs(got["bed"]) and os.path.isabs(got["out"]), p.stdout)
+            self.assertEqual(os.path.realpath(got["bed"]), os.path.realpath(bed))
+            self.assertEqual(os.path.realpath(got["out"]), os.path.realpath(os.path.join(d, name)))
+            self.assertFalse(os.path.exists(os.path.join(d, name)), "a dry run made the output folder")
+
+    def test_committed_sweeps(self):
+        """The committed points files name their beds relative to their folders (each bed's
+        checksum file is there: the bed itself is not committed) and their outputs as the
+        point's own folder."""
+        sys.path.insert(0, os.path.join(SRC, "tools"))
+        import sweep
+        found = 0
+        for sub in ("fixed-time", "size-effect"):
+            d = os.path.join(SCENE, "sweeps", sub)
+            if not os.path.isfile(os.path.join(d, "points.txt")):
+                continue
+            for name, spec in sweep.read_points(d):
+                found += 1
+                self.assertFalse([x for x in spec.split() if os.path.isabs(x)], spec)
+                v = sweep.point_vars(spec)
+                self.assertEqual(v["out"], name)
+                self.assertTrue(os.path.isfile(os.path.join(d, v["bed"] + ".md5")), (sub, name, v["bed"]))
+                inc = os.path.join(d, f"{name}.in")
+                if os.path.isfile(inc):
+                    with open(inc) as f:
+                        text = f.read()
+                    self.assertIn(f"variable bed index ${{points}}/{v['bed']}\n", text)
+                    self.assertIn(f"variable out index ${{points}}/{name}\n", text)
+        if not found:
+            self.skipTest("no committed sweep")
+
+
 if __name__ == "__main__":
     unittest.main()
