@@ -11,8 +11,10 @@ Reusable pieces for a sweep analysis (import tools/agg_analysis.py):
   analyse(outdir, start)     -> dict of everything above; summary_text(result) formats it
 
 Conventions (see examples/agglomerate-shear/README.md):
-  strain = v t / h, shear rate gdot = v / h with h the measured gap between the crests of the
-  rough walls, t_i = 1 / gdot; K = slope of a least-squares line through M(t) over the
+  strain = v t / h (nominal), h the measured gap between the crests of the rough walls; the
+  shear rate gdot of I and t_i = 1 / gdot is the one measured at the agglomerate's height
+  (tools/shear_rate.py; --gdot nominal: v / h, which is always kept beside it as
+  gdot_nominal, I_nominal, K_*_ti_nominal); K = slope of a least-squares line through M(t) over the
   steady part; its error is the standard error of the slope (residual scatter, samples
   treated as independent: a lower bound when M moves in steps, as M_e does).
 
@@ -28,7 +30,7 @@ which every fit and figure uses; K_b and K_g of the other readings are fitted be
                    D columns, 6 digits, in older series)
 
 Command line:  /usr/bin/python3 tools/agg_analysis.py OUTDIR [--steady 1.0] [--no-plots]
-                   [--mb initial|every|net] [--mg D|D0]
+                   [--mb initial|every|net] [--mg D|D0] [--gdot agg|central|whole|nominal]
 writes OUTDIR/summary.txt, OUTDIR/profile.png, OUTDIR/measures.png.
 """
 import argparse
@@ -46,6 +48,9 @@ MG_READINGS = ("D", "D0")
 # the readings read_series puts in "Mb" and "Mg" (the command-line tools set them)
 MB = "initial"
 MG = "D"
+# the shear rate of I and t_i: measured at the agglomerate's height (tools/shear_rate.py,
+# GDOT_READINGS; the nominal v/h is kept beside it as I_nominal, K_*_ti_nominal)
+GDOT = "agg"
 
 
 def add_readings(s):
@@ -230,7 +235,8 @@ def analyse(outdir, start=1.0, dt=None, end=None, series=None):
     prof = os.path.join(outdir, "profile.dat")
     if os.path.exists(prof):
         res["profile"] = mean_profile(read_profiles(prof), s, res["start"])
-    return res
+    import shear_rate    # here: shear_rate imports this module
+    return shear_rate.use_measured(res, outdir, GDOT)
 
 
 def summary_text(r):
@@ -238,8 +244,10 @@ def summary_text(r):
          f"({r['steady_rows']} samples, run to strain {r['strain_end']:.2f})"]
     if "note" in r:
         L.append("note: " + r["note"])
-    L.append(f"I   = {r['I']:.4f}  (gdot = v/h = {r['gdot']:.4g} 1/s, <d> = {r['davg']:.5g} m, "
-             f"h = {r['h']:.5g} m = {r['h'] / r['davg']:.2f} <d>)")
+    L.append(f"I   = {r['I']:.4f} at the shear rate {r['gdot_reading']} = {r['gdot_ratio']:.3f} v/h "
+             f"(gdot = {r['gdot']:.4g} 1/s); nominal I = {r['I_nominal']:.4f} at gdot = v/h = "
+             f"{r['gdot_nominal']:.4g} 1/s, <d> = {r['davg']:.5g} m, "
+             f"h = {r['h']:.5g} m = {r['h'] / r['davg']:.2f} <d>")
     L.append(f"xi  = {r['xi']:.4f}")
     L.append(f"P_top = {r['Pavg']:.2f} Pa (sd of {r['steady_rows']} interval means {r['Pavg_sd']:.1f}), "
              f"shear stress {r['tauavg']:.2f} Pa, "
@@ -248,7 +256,7 @@ def summary_text(r):
         p = r["profile"]
         L.append(f"velocity profile: linear fit R^2 = {p['fit'].r2:.4f}, "
                  f"gdot from profile = {p['gdot_profile']:.4g} 1/s "
-                 f"({p['gdot_profile'] / r['gdot']:.3f} of v/h), {p['nprofiles']} profiles")
+                 f"({p['gdot_profile'] / r['gdot_nominal']:.3f} of v/h), {p['nprofiles']} profiles")
     L.append(f"initial wet particles {r['wet0']:.0f}, initial bonds {r['bonds0']:.0f}; "
              f"at the end: M_g {r['series']['Mg'][-1]:.4g}, M_b {r['series']['Mb'][-1]:.4g}, "
              f"M_e {r['series']['Me'][-1]:.4g}, clusters of >= 2 wet particles: at most "
@@ -257,8 +265,10 @@ def summary_text(r):
              f"(units of sigma_p <d>^2 at the start of shear)")
     for k, name in (("K_g", "elongation"), ("K_b", "breakage"), ("K_e", "erosion")):
         f, g = r[k], r[k + "_ti"]
+        gn = r.get(k + "_ti_nominal", g)
         L.append(f"{k} = {f.slope:.5g} +- {f.slope_err:.2g} 1/s   {k} t_i = {g.slope:.5g} +- "
-                 f"{g.slope_err:.2g}   ({name}, fit R^2 = {f.r2:.3f}, n = {f.n})")
+                 f"{g.slope_err:.2g} (nominal t_i = h/v: {gn.slope:.5g})   ({name}, fit R^2 = "
+                 f"{f.r2:.3f}, n = {f.n})")
     L.append(readings_text(r))
     return "\n".join(L) + "\n"
 
@@ -306,7 +316,7 @@ def plot(r, outdir):
         if len(gg) and math.isfinite(f.slope):
             # the fit against time, drawn against strain (t = strain / gdot)
             ft = r[k]
-            ax.plot(gg, ft.intercept + ft.slope * gg / r["gdot"], "k--", lw=0.8)
+            ax.plot(gg, ft.intercept + ft.slope * gg / r.get("gdot_nominal", r["gdot"]), "k--", lw=0.8)
     ax.axvline(r["start"], color="gray", lw=0.8, ls=":")
     ax.set_xlabel("shear strain $\\dot\\gamma t$")
     ax.set_ylabel("M")
@@ -318,7 +328,9 @@ def plot(r, outdir):
 
 
 def add_reading_options(ap):
-    """--mb and --mg for the command-line tools that fit rates."""
+    """--mb, --mg and --gdot for the command-line tools that fit rates."""
+    import shear_rate
+    shear_rate.add_gdot_option(ap)
     ap.add_argument("--mb", choices=MB_READINGS, default=MB,
                     help="reading of M_b for the fits (doc/fix_agglomerate.rst; default %(default)s; "
                          "a series without it falls back to 'every')")
@@ -327,8 +339,9 @@ def add_reading_options(ap):
 
 
 def set_readings(args):
-    global MB, MG
+    global MB, MG, GDOT
     MB, MG = args.mb, args.mg
+    GDOT = getattr(args, "gdot", GDOT)
 
 
 def main(argv=None):

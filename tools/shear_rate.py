@@ -13,7 +13,8 @@ ways, each as a ratio r to the nominal rate v/h (r = 1 for uniform shear without
                = sqrt(5) sd_z of its members' heights (the semi-axis along z of the uniform
                ellipsoid with the same spread, as fix agglomerate's axes), from the member
                column of profile.dat; runs written before that column existed use the gap's
-               centre (the probe's, where the agglomerate starts) and a = D/2 of the series
+               centre (the probe's, where the agglomerate starts) and a = D/2 of the series;
+               with no member left (or none tracked, a dry bed) the central half
   agg_dry      as agg, from the dry particles only (needs the member columns)
 
 zeta = (z - z_crest,bottom) / h, h the measured gap between the crests.  The ratios come
@@ -172,8 +173,11 @@ def _band(tab, zeta, g):
             sd = float(math.sqrt(max(np.sum(nm * (zeta - zc) ** 2) / nm.sum(), 0.0)))
             a = math.sqrt(5.0) * sd
             return zc - a, zc + a, zc, a, "members"
-    a = 0.5 * g["Dagg"] / g["h"] if math.isfinite(g["Dagg"]) else 0.125
-    return 0.5 - a, 0.5 + a, 0.5, a, "gap centre, D/2"
+    if math.isfinite(g["Dagg"]) and g["Dagg"] > 0:
+        a = 0.5 * g["Dagg"] / g["h"]
+        return 0.5 - a, 0.5 + a, 0.5, a, "gap centre, D/2"
+    # no agglomerate left, or none tracked (a dry bed): the central half
+    return 0.25, 0.75, 0.5, 0.25, "gap centre, no agglomerate"
 
 
 def measured(outdir, start=1.0, end=None):
@@ -270,9 +274,12 @@ def use_measured(res, outdir, reading="agg", start=None, end=None):
     the result now holds and res["gdot_ratio"], res["gdot_ratio_err"] its ratio to v/h.
     A run without profile.dat, or with reading 'nominal', keeps v/h (ratio 1)."""
     ratio, err, used = 1.0, 0.0, "nominal"
+    if end is None:
+        # the window of the analysis: its end, or the end of the series it was given (a
+        # caller may pass a series cut short, e.g. the first second of a longer run)
+        end = res.get("end") if res.get("end") is not None else res.get("strain_end")
     if reading != "nominal":
-        m = measured(outdir, res["start"] if start is None else start,
-                     res.get("end") if end is None else end)
+        m = measured(outdir, res["start"] if start is None else start, end)
         if m is not None and math.isfinite(m[reading]) and m[reading] > 0:
             ratio, err, used = m[reading], m[reading + "_err"], reading
             res["shear_rate"] = {k: v for k, v in m.items() if k != "profile"}

@@ -185,6 +185,14 @@ def reading_columns(r):
             row[f"K{m}_{x}_ti"] = float(f.slope) if f else float("nan")
             row[f"K{m}_{x}_ti_err"] = float(f.slope_err) if f else float("nan")
     row["Mb_reading"], row["Mg_reading"] = r["mb_reading"], r["mg_reading"]
+    # the shear rate the row's I and K t_i use (tools/shear_rate.py) and the nominal v/h
+    # values beside them
+    row["gdot_reading"] = r.get("gdot_reading", "nominal")
+    row["gdot_ratio"], row["gdot_ratio_err"] = r.get("gdot_ratio", 1.0), r.get("gdot_ratio_err", 0.0)
+    row["I_nominal"] = r.get("I_nominal", r["I"])
+    for m in ("g", "b", "e"):
+        f = r.get(f"K_{m}_ti_nominal", r[f"K_{m}_ti"])
+        row[f"K{m}_ti_nominal"] = float(f.slope)
     return row
 
 
@@ -216,7 +224,9 @@ COLUMNS = ["name", "I", "xi", "strain", "steady_from", "dispersed", "Kg_ti", "Kg
 COLUMNS += [f"Kb_{x}_ti{e}" for x in agg_analysis.MB_READINGS for e in ("", "_err")]
 COLUMNS += [f"Kg_{x}_ti{e}" for x in agg_analysis.MG_READINGS for e in ("", "_err")]
 COLUMNS += ["Mb_reading", "Mg_reading"]
-TEXT_COLUMNS = ("name", "Mb_reading", "Mg_reading")
+COLUMNS += ["gdot_reading", "gdot_ratio", "gdot_ratio_err", "I_nominal", "Kg_ti_nominal",
+            "Kb_ti_nominal", "Ke_ti_nominal"]
+TEXT_COLUMNS = ("name", "Mb_reading", "Mg_reading", "gdot_reading")
 
 
 def read_table(path):
