@@ -20,7 +20,7 @@ ways, each as a ratio r to the nominal rate v/h (r = 1 for uniform shear without
 zeta = (z - z_crest,bottom) / h, h the measured gap between the crests.  The ratios come
 from the count-weighted mean profile over the steady windows (those ending after strain
 `start`); their errors are the standard errors of the same slopes taken window by window
-(sd / sqrt(number of windows)).  The shear rate measured at the agglomerate's height is
+(sd / sqrt(n_eff), n_eff the number of windows corrected for their lag-1 autocorrelation).  The shear rate measured at the agglomerate's height is
 r_agg v/h: I_meas = r_agg I, t_i,meas = 1 / (r_agg v/h), K t_i,meas = K t_i / r_agg.
 
   measured(outdir, start=1.0, end=None) -> dict of ratios, errors, the band, gdot_nominal,
@@ -249,14 +249,9 @@ def measured(outdir, start=1.0, end=None):
     mean = ratios(zeta, vx, cnt, band[:2], d / h, vxd, nd)
     for k in KEYS:
         res[k] = mean[k]
-        vals = np.array([x for x in per[k] if math.isfinite(x)])
-        res[k + "_err"] = (float(np.std(vals, ddof=1) / math.sqrt(len(vals))) if len(vals) > 1
-                           else float("nan"))
+        res[k + "_err"] = window_se(per[k])
     res["central_over_whole"] = res["central"] / res["whole"]
-    c, w = np.array(per["central"]), np.array(per["whole"])
-    q = c / w
-    res["central_over_whole_err"] = (float(np.std(q, ddof=1) / math.sqrt(len(q))) if len(q) > 1
-                                     else float("nan"))
+    res["central_over_whole_err"] = window_se(np.array(per["central"]) / np.array(per["whole"]))
     res["gdot_agg"] = res["agg"] * res["gdot_nominal"]
     return res
 
@@ -298,6 +293,22 @@ def add_gdot_option(ap):
                     help="shear rate for I and t_i: measured at the agglomerate's height (agg, "
                          "default), over the central half or the whole flow, or v/h (nominal); "
                          "tools/shear_rate.py")
+
+
+def window_se(vals):
+    """Standard error of the mean of the window-by-window values: sd / sqrt(n_eff), with
+    n_eff = n (1 - rho) / (1 + rho) from their lag-1 autocorrelation rho (clipped to
+    [0, 0.9]): neighbouring windows of a slowly wandering profile are not independent."""
+    v = np.array([x for x in vals if math.isfinite(x)])
+    n = len(v)
+    if n < 2:
+        return float("nan")
+    rho = 0.0
+    if n >= 4 and np.var(v) > 0:
+        d = v - v.mean()
+        rho = float(np.clip(np.sum(d[1:] * d[:-1]) / np.sum(d * d), 0.0, 0.9))
+    neff = max(n * (1 - rho) / (1 + rho), 1.0)
+    return float(np.std(v, ddof=1) / math.sqrt(neff))
 
 
 def row_text(label, r):

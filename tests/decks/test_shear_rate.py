@@ -159,6 +159,20 @@ class ShearRate(unittest.TestCase):
         self.assertLess(r["central_err"], 2.0 * se1 / math.sqrt(20))
         self.assertGreater(n, 100)
 
+    def test_window_error_counts_correlated_windows_once(self):
+        rng = np.random.default_rng(5)
+        white = rng.standard_normal(4000)
+        naive = np.std(white, ddof=1) / math.sqrt(len(white))
+        self.assertAlmostEqual(shear_rate.window_se(white) / naive, 1.0, delta=0.1)
+        # AR(1) with rho = 0.6: the mean's standard error is sqrt((1 + rho) / (1 - rho)) = 2
+        # times the naive one
+        x = np.zeros(4000)
+        for k in range(1, len(x)):
+            x[k] = 0.6 * x[k - 1] + white[k]
+        naive = np.std(x, ddof=1) / math.sqrt(len(x))
+        self.assertAlmostEqual(shear_rate.window_se(x) / naive, 2.0, delta=0.2)
+        self.assertTrue(math.isnan(shear_rate.window_se([0.7])))
+
     def test_start_selects_the_windows(self):
         write_run(self.d, windows=8)
         # strain 8 over 8 windows: windows end at strain 1, 2, ..., 8
