@@ -22,7 +22,6 @@ struct LiquidCoeff {
   int cap = 0;          // capillary force on
   int lub = 0;          // lubrication on (viscosity > 0)
   int model = RICHEFEU;
-  int yl = -1;          // index of the young-laplace table, else -1
   double gamma_s = 0.0, theta = 0.0;    // surface tension, contact angle (rad)
   double vbridge = 0.0;                 // volume of a new bridge
   double cdecay = 0.9;                  // prefactor c of the decay length

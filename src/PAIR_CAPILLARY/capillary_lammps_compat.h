@@ -14,10 +14,12 @@
      reverse_comm_variable(...) Comm::reverse_comm_fix_variable(Fix *) in 2021,
                                 Comm::reverse_comm_variable(Fix *) since 2022
      minimum_image(domain, d)   Domain::minimum_image(FLERR, ...) since 2025/26
-     min_user_multi_cutoff(...) comm_modify cutoff/multi; cutoff/multi/old in 2021 only
+     raise_multi_cutoff(...)    comm_modify cutoff/multi set for the user;
+                                cutoff/multi/old in 2021 only
      granular_contact(...)      the contact model LAMMPS parsed for a type pair:
                                 PairGranular's private arrays in 2021, its
                                 public GranularModel objects since 2023
+                                (capillary_lammps_compat.cpp)
 ------------------------------------------------------------------------- */
 
 #ifndef CAPILLARY_LAMMPS_COMPAT_H
@@ -25,21 +27,16 @@
 
 #include "comm.h"
 #include "domain.h"
-#include "pair_granular.h"
+#include "memory.h"
+#include "neighbor.h"
 
 #include <cmath>
 #include <string>
 #include <utility>
 
-#if defined(__has_include)
-#if __has_include("granular_model.h")
-#define CAPILLARY_GRANULAR_MODEL 1
-#include "granular_model.h"
-#include "gran_sub_mod.h"
-#include "gran_sub_mod_damping.h"
-#include "gran_sub_mod_normal.h"
-#endif
-#endif
+namespace LAMMPS_NS {
+class PairGranular;
+}
 
 namespace CapillaryCompat {
 
@@ -89,25 +86,48 @@ template <class D> void minimum_image_impl(D *d, double *dx, Second)
 }
 template <class D> void minimum_image(D *d, double *dx) { minimum_image_impl(d, dx, First()); }
 
-// The smallest user ghost cut-off of comm_modify mode multi (cutoff/multi, per
-// collection) or, in 2021 only, mode multi/old (cutoff/multi/old, per type); 0 if the
-// user gave none.  Mode numbers as in comm.h: 0 single, 1 multi, 2 multi/old (2021).
-template <class C> double multiold_cutoff(C *c, int ntypes, First, decltype(c->cutusermultiold) = nullptr)
+// comm_modify mode multi: every collection's user ghost cut-off (what cutoff/multi sets)
+// raised to at least need, as the command would set it (it also raises cutghostuser);
+// 2021's mode multi/old: every type's (cutoff/multi/old).  Mode numbers as in comm.h:
+// 0 single, 1 multi, 2 multi/old (2021).  Returns how many cut-offs were raised.
+template <class C>
+int raise_multiold(C *c, LAMMPS_NS::Memory *mem, int ntypes, double need, First,
+                   decltype(c->cutusermultiold) = nullptr)
 {
-  if (!c->cutusermultiold) return 0.0;
-  double m = HUGE_VAL;
-  for (int t = 1; t <= ntypes; t++) m = c->cutusermultiold[t] < m ? c->cutusermultiold[t] : m;
-  return m;
+  if (!c->cutusermultiold) {
+    mem->create(c->cutusermultiold, ntypes + 1, "comm:cutusermultiold");
+    for (int t = 0; t <= ntypes; t++) c->cutusermultiold[t] = c->cutghostuser;
+  }
+  int n = 0;
+  for (int t = 1; t <= ntypes; t++)
+    if (c->cutusermultiold[t] < need) {
+      c->cutusermultiold[t] = need;
+      n++;
+    }
+  if (c->cutghostuser < need) c->cutghostuser = need;
+  return n;
 }
-template <class C> double multiold_cutoff(C *, int, Second) { return 0.0; }
+template <class C> int raise_multiold(C *, LAMMPS_NS::Memory *, int, double, Second) { return 0; }
 
-template <class C> double min_user_multi_cutoff(C *c, int ntypes)
+template <class C, class N>
+int raise_multi_cutoff(C *c, N *neighbor, LAMMPS_NS::Memory *mem, int ntypes, double need)
 {
-  if (c->mode == 2) return multiold_cutoff(c, ntypes, First());
-  if (!c->cutusermulti || c->ncollections_cutoff < 1) return 0.0;
-  double m = HUGE_VAL;
-  for (int k = 0; k < c->ncollections_cutoff; k++) m = c->cutusermulti[k] < m ? c->cutusermulti[k] : m;
-  return m;
+  if (c->mode == 2) return raise_multiold(c, mem, ntypes, need, First());
+  const int ncol = neighbor->ncollections;
+  if (!c->cutusermulti || c->ncollections_cutoff != ncol) {
+    mem->destroy(c->cutusermulti);
+    mem->create(c->cutusermulti, ncol, "comm:cutusermulti");
+    for (int k = 0; k < ncol; k++) c->cutusermulti[k] = -1.0;
+    c->ncollections_cutoff = ncol;
+  }
+  int n = 0;
+  for (int k = 0; k < ncol; k++)
+    if (c->cutusermulti[k] < need) {
+      c->cutusermulti[k] = need;
+      n++;
+    }
+  if (c->cutghostuser < need) c->cutghostuser = need;
+  return n;
 }
 
 // The normal contact model of a type pair, as LAMMPS parsed it.
@@ -117,62 +137,7 @@ struct Contact {
   double damp = 0.0;          // normal damping coefficient as given
   std::string damping;        // damping model: velocity, mass_velocity, viscoelastic, tsuji
 };
-
-#ifdef CAPILLARY_GRANULAR_MODEL
-inline Contact granular_contact(LAMMPS_NS::PairGranular *p, int i, int j)
-{
-  Contact c;
-  if (!p->types_indices || !p->models_list) return c;
-  const int k = p->types_indices[i][j];
-  if (k < 0 || k >= p->nmodels || !p->models_list[k]) return c;
-  auto *m = p->models_list[k];
-  if (!m->normal_model || !m->normal_model->coeffs) return c;
-  c.hooke = m->normal_model->name == "hooke";
-  c.kn = m->normal_model->coeffs[0];
-  c.damp = m->normal_model->coeffs[1];
-  if (m->damping_model) c.damping = m->damping_model->name;
-  return c;
-}
-#else
-// 29Sep2021 keeps the parsed model in private members of PairGranular.  An
-// explicit template instantiation may name private members ([temp.explicit]),
-// which gives read access without copying or changing LAMMPS code.
-template <class Tag, typename Tag::type M> struct Expose {
-  friend typename Tag::type member(Tag) { return M; }
-};
-struct NormalModelTag {
-  typedef int **LAMMPS_NS::PairGranular::*type;
-  friend type member(NormalModelTag);
-};
-struct DampingModelTag {
-  typedef int **LAMMPS_NS::PairGranular::*type;
-  friend type member(DampingModelTag);
-};
-struct NormalCoeffsTag {
-  typedef double ***LAMMPS_NS::PairGranular::*type;
-  friend type member(NormalCoeffsTag);
-};
-template struct Expose<NormalModelTag, &LAMMPS_NS::PairGranular::normal_model>;
-template struct Expose<DampingModelTag, &LAMMPS_NS::PairGranular::damping_model>;
-template struct Expose<NormalCoeffsTag, &LAMMPS_NS::PairGranular::normal_coeffs>;
-
-inline Contact granular_contact(LAMMPS_NS::PairGranular *p, int i, int j)
-{
-  // enums of src/GRANULAR/pair_granular.cpp, 29Sep2021
-  enum { HOOKE, HERTZ, HERTZ_MATERIAL, DMT, JKR };
-  static const char *damping[] = {"velocity", "mass_velocity", "viscoelastic", "tsuji"};
-  Contact c;
-  int **nm = p->*member(NormalModelTag());
-  int **dm = p->*member(DampingModelTag());
-  double ***nc = p->*member(NormalCoeffsTag());
-  if (!nm || !dm || !nc) return c;
-  c.hooke = nm[i][j] == HOOKE;
-  c.kn = nc[i][j][0];
-  c.damp = nc[i][j][1];
-  if (dm[i][j] >= 0 && dm[i][j] < 4) c.damping = damping[dm[i][j]];
-  return c;
-}
-#endif
+Contact granular_contact(LAMMPS_NS::PairGranular *p, int i, int j);
 
 }    // namespace CapillaryCompat
 

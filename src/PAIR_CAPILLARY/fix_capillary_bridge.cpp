@@ -5,6 +5,7 @@
 
 #include "fix_capillary_bridge.h"
 
+#include "capillary_protocol.h"
 #include "fix_capillary_wet.h"
 
 #include "atom.h"
@@ -13,6 +14,7 @@
 #include "error.h"
 #include "memory.h"
 #include "modify.h"
+#include "update.h"
 
 #include <cmath>
 #include <cstring>
@@ -24,9 +26,8 @@ using namespace FixConst;
 
 FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr), share(nullptr),
-    carried(nullptr), selftag(nullptr), comm_mode(COMM_LIQUID), comm_bytes(0.0), comm_steps(0),
-    nbridge_out(nullptr), leaving(nullptr),
-    nmax_grown(0)
+    carried(nullptr), selftag(nullptr), comm_mode(COMM_LIQUID), board(nullptr), comm_bytes(0.0),
+    comm_steps(0), nbridge_out(nullptr), leaving(nullptr), nmax_grown(0), vector_stamp(-1)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix CAPILLARY/BRIDGE command: expected 'maxbridge'");
   maxbridge = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -38,6 +39,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   // read_data add) start without bridges: set_arrays() clears their slot
   create_attribute = 1;
   comm_forward = 3;    // 2 per ghost; the sparse form after events needs a header
+  comm_reverse = MessageBoard::SLOT;
   maxexchange = 3 + 3 * maxbridge;
 
   // global vector: see compute_vector()
@@ -164,35 +166,45 @@ void FixCapillaryBridge::update_output()
 
 double FixCapillaryBridge::compute_vector(int n)
 {
-  if (n >= 11) {
-    const double mine = comm_steps > 0 ? comm_bytes / (double) comm_steps : 0.0;
+  const double perstep = comm_steps > 0 ? comm_bytes / (double) comm_steps : 0.0;
+  if (n == 11) {
+    // the busiest rank: a reduction of its own, only when this element is asked for
     double v;
-    MPI_Allreduce(&mine, &v, 1, MPI_DOUBLE, n == 11 ? MPI_MAX : MPI_SUM, world);
-    return n == 11 ? v : v / comm->nprocs;
+    MPI_Allreduce(&perstep, &v, 1, MPI_DOUBLE, MPI_MAX, world);
+    return v;
   }
-  if (n >= 3 && n <= 5) {
-    const bigint c[3] = {nformed, nruptured, ndrained};
-    return (double) c[n - 3];
-  }
-  if (n == 6) return vdrained;
-  if (n == 9) return (double) nended;
-
+  // during a run the values change only through the engine, which invalidates them:
+  // one reduction per step serves every element a thermo line or fix prints
+  const int in_run = update->whichflag != 0;
+  if (in_run && vector_stamp == update->ntimestep) return vector_cache[n];
   const int nlocal = atom->nlocal;
   const double *liq = (liquid_index >= 0) ? atom->dvector[liquid_index] : nullptr;
-  double one[5] = {0.0, 0.0, 0.0, vremoved_local, vadded_local}, all[5];
+  double one[6] = {0.0, 0.0, 0.0, vremoved_local, vadded_local, perstep}, all[6];
   for (int i = 0; i < nlocal; i++) {
     one[0] += nbridge[i];
     for (int m = 0; m < nbridge[i]; m++) one[1] += volume[i][m];
     if (liq) one[2] += liq[i];
   }
-  MPI_Allreduce(one, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(one, all, 6, MPI_DOUBLE, MPI_SUM, world);
   // each bridge is stored on both of its atoms
   all[0] *= 0.5;
   all[1] *= 0.5;
-  if (n < 3) return all[n];
-  if (n == 8) return all[3];
-  if (n == 10) return all[4];
-  return all[1] + all[2] + vdrained + all[3];
+  double *v = vector_cache;
+  v[0] = all[0];
+  v[1] = all[1];
+  v[2] = all[2];
+  v[3] = (double) nformed;
+  v[4] = (double) nruptured;
+  v[5] = (double) ndrained;
+  v[6] = vdrained;
+  v[7] = all[1] + all[2] + vdrained + all[3];
+  v[8] = all[3];
+  v[9] = (double) nended;
+  v[10] = all[4];
+  v[11] = 0.0;    // not cached (above)
+  v[12] = all[5] / comm->nprocs;
+  vector_stamp = in_run ? update->ntimestep : -1;
+  return v[n];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -399,6 +411,9 @@ int FixCapillaryBridge::maxsize_restart()
 int FixCapillaryBridge::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
                                           int * /*pbc*/)
 {
+  // no atom to send: nothing (comm_style tiled sends what is packed, and its receiver
+  // expects comm_forward * n doubles)
+  if (n == 0) return 0;
   int m = 0;
   if (comm_mode == COMM_SELFTAG) {
     for (int k = 0; k < n; k++) buf[m++] = ubuf(selftag[list[k]]).d;
@@ -503,81 +518,21 @@ void FixCapillaryBridge::clear_changed()
 }
 
 /* ----------------------------------------------------------------------
-   the message board: messages chained per atom, reset in O(messages)
+   the reverse comm carries the event protocol's message board from ghost
+   copies to their owners (capillary_protocol.h): at most comm_reverse
+   doubles per atom of a swap, what does not fit waits for the next comm
 ------------------------------------------------------------------------- */
-
-void FixCapillaryBridge::board_reset(int nall)
-{
-  for (int a : board_touched)
-    if (a < (int) board_head.size()) board_head[a] = -1;
-  board_touched.clear();
-  if ((int) board_head.size() < nall) board_head.resize(nall, -1);
-  board.clear();
-  board_link.clear();
-}
-
-void FixCapillaryBridge::board_post(int a, int kind, tagint jtag, double v, double s)
-{
-  if (board_head[a] < 0) board_touched.push_back(a);
-  board.push_back({a, kind, jtag, v, s});
-  board_link.push_back(board_head[a]);
-  board_head[a] = (int) board.size() - 1;
-}
-
-/* ----------------------------------------------------------------------
-   variable-size reverse comm of the board: for the n ghosts from first on,
-   the number of ghosts with messages, then for each its offset, its count
-   and its messages (kind, partner, volume, share)
-------------------------------------------------------------------------- */
-
-int FixCapillaryBridge::pack_reverse_comm_size(int n, int first)
-{
-  int size = 1;
-  for (int a : board_touched)
-    if (a >= first && a < first + n) {
-      size += 2;
-      for (int k = board_head[a]; k >= 0; k = board_link[k]) size += 4;
-    }
-  return size;
-}
 
 int FixCapillaryBridge::pack_reverse_comm(int n, int first, double *buf)
 {
-  int m = 1, natoms = 0;
-  for (int a : board_touched) {
-    if (a < first || a >= first + n) continue;
-    natoms++;
-    buf[m++] = a - first;
-    const int at = m++;
-    int count = 0;
-    for (int k = board_head[a]; k >= 0; k = board_link[k]) {
-      const Message &msg = board[k];
-      buf[m++] = msg.kind;
-      buf[m++] = ubuf(msg.partner).d;
-      buf[m++] = msg.v;
-      buf[m++] = msg.share;
-      count++;
-    }
-    buf[at] = count;
-  }
-  buf[0] = natoms;
+  const int m = board ? board->pack(n, first, buf) : 0;
   comm_bytes += (double) m * sizeof(double);
   return m;
 }
 
 void FixCapillaryBridge::unpack_reverse_comm(int n, int *list, double *buf)
 {
-  // as in unpack_forward_comm: no atom sent in this swap, no message received, and
-  // buf is stale (reading it would post an older swap's messages to unrelated atoms)
-  if (n == 0) return;
-  int m = 1;
-  const int natoms = static_cast<int>(buf[0]);
-  for (int k = 0; k < natoms; k++) {
-    const int a = list[static_cast<int>(buf[m++])];
-    const int count = static_cast<int>(buf[m++]);
-    for (int c = 0; c < count; c++, m += 4)
-      board_post(a, static_cast<int>(buf[m]), (tagint) ubuf(buf[m + 1]).i, buf[m + 2], buf[m + 3]);
-  }
+  if (board) board->unpack(n, list, buf);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -79,10 +79,11 @@ class FixCapillaryBridge : public Fix {
   int maxsize_restart() override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
-  int pack_reverse_comm_size(int, int) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double compute_vector(int) override;
+  // the outputs changed (bridge events, drainage, removal): compute_vector sums again
+  void invalidate_output() { vector_stamp = -1; }
   double memory_usage() override;
 
   // what the forward comm sends: free liquid and bridge count (2 doubles per ghost), the
@@ -95,20 +96,9 @@ class FixCapillaryBridge : public Fix {
   int comm_mode;
   std::vector<tagint> flag;    // per local and ghost atom, for COMM_FLAG
 
-  // this step's messages to the owners of ghost atoms (bridge ends, candidate bridges),
-  // delivered by a variable-size reverse comm: each message rides from the ghost copy it
-  // was posted on to the owner, through the intermediate ghosts of multi-hop swaps
-  enum { MSG_RUPTURE = 1, MSG_OFFER = 2, MSG_DECLARE = 3 };
-  struct Message {
-    int atom, kind;
-    tagint partner;
-    double v, share;
-  };
-  std::vector<Message> board;
-  void board_reset(int nall);
-  void board_post(int atom, int kind, tagint partner, double v, double share);
-  int board_first(int atom) const { return board_head[atom]; }
-  int board_next_of(int k) const { return board_link[k]; }
+  // the event protocol's message board (capillary_protocol.h), carried from ghost copies
+  // to owners by this fix's fixed-size reverse comm (comm_reverse doubles per atom)
+  class MessageBoard *board;
 
   // bytes this rank packed for the liquid model's communication since the run started
   // (neighbour comms, self copies of periodic images included, and the payloads of its
@@ -121,7 +111,10 @@ class FixCapillaryBridge : public Fix {
   int *leaving;           // 1 between pack_exchange() and the copy that closes the slot
   int nmax_grown;         // size of the per-atom arrays
   bool outside_box(int i) const;
-  std::vector<int> board_head, board_link, board_touched;
+  // compute_vector: the reduced values of this step, one reduction for all elements
+  // during a run (outside a run every call sums again: set may have changed d_liquid)
+  double vector_cache[13];
+  bigint vector_stamp;
   std::vector<char> changed;
   std::vector<int> changed_list;
 };

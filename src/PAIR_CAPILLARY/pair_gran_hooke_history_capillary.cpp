@@ -82,7 +82,7 @@ void PairGranHookeHistoryCapillary::init_style()
 {
   engine->check_atom_style();
   PairGranHookeHistory::init_style();
-  engine->init_style(maxrad_dynamic, maxrad_frozen);
+  engine->init_style(maxrad_dynamic, maxrad_frozen, history);
 }
 
 double PairGranHookeHistoryCapillary::init_one(int i, int j)

@@ -96,7 +96,7 @@ void PairGranularCapillary::init_style()
   single_extra = sv_base + 3;
   delete[] svector;
   svector = new double[single_extra];
-  engine->init_style(maxrad_dynamic, maxrad_frozen);
+  engine->init_style(maxrad_dynamic, maxrad_frozen, use_history);
 }
 
 double PairGranularCapillary::init_one(int i, int j)

@@ -34,8 +34,8 @@ def lammps_granular_words(src):
 
 
 def our_pair_coeff_words():
-    text = open(os.path.join(SOURCE, "src", "PAIR_CAPILLARY", "capillary_bridge_engine.cpp")).read()
-    body = text[text.index("std::vector<char *> BridgeEngine::coeff"):]
+    text = open(os.path.join(SOURCE, "src", "PAIR_CAPILLARY", "capillary_input.cpp")).read()
+    body = text[text.index("std::vector<char *> LiquidInput::coeff"):]
     body = body[:body.index("\n}\n")]
     words = set(re.findall(r'kw == "([^"]+)"', body))
     words |= set(re.findall(r'strcmp\(arg\[[^]]*\],\s*"([^"]+)"\)', body))

@@ -214,28 +214,38 @@ run {steps}
 
 
 class CommMulti(ct.DeckTest):
-    """comm_modify mode multi with per-collection ghost cut-offs that cover the bridge
-    reach gives the bridges of mode single; without them, an ERROR says what to add.
-    (The bed churns bridges fast and its contacts are nearly elastic, so round-off
-    differences of the two neighbour lists grow: 100 steps are compared.)"""
+    """comm_modify mode multi gives the bridges of mode single: the pair raises every
+    collection's ghost cut-off to the bridge reach, as 'comm_modify cutoff/multi' would,
+    and keeps a user's larger one.  (The bed churns bridges fast and its contacts are
+    nearly elastic, so round-off differences of the two neighbour lists grow: 100 steps
+    are compared.)"""
 
-    def test_same_bridges_as_single(self):
-        single, _ = ct.run(bidisperse("bin", ""), nprocs=2)
-        # reach of two large spheres 2e-3 + d_rupt 1.26e-4, plus the skin
-        multi, _ = ct.run(bidisperse("multi", "comm_modify mode multi cutoff/multi * 2.3e-3"),
-                          nprocs=2)
+    def check_same(self, multi_cmd, nprocs=2):
+        single, _ = ct.run(bidisperse("bin", ""), nprocs=nprocs)
+        multi, _ = ct.run(bidisperse("multi", multi_cmd), nprocs=nprocs)
         s, m = series(single), series(multi)
         self.assertGreater(s[0][0], 900)
         self.assertGreater(s[-1][1] + s[-1][2], s[0][1], "no bridge event")
         self.assertEqual([r[:3] for r in m], [r[:3] for r in s])
         for a, b in zip(s, m):
             self.assertRel(a[3], b[3], 1e-13, "total liquid")
+        return multi
 
-    def test_error_names_what_to_add(self):
-        out, _ = ct.run(bidisperse("multi", "comm_modify mode multi"), expect_error=True)
-        err = [l for l in out.splitlines() if l.startswith("ERROR")][0]
-        self.assertIn("comm_modify mode multi", err)
-        self.assertIn("comm_modify cutoff/multi * 0.0022", err)
+    def test_same_bridges_as_single(self):
+        # reach of two large spheres 2e-3 + d_rupt 1.26e-4, plus the skin: a user's
+        # cut-off above it is kept
+        out = self.check_same("comm_modify mode multi cutoff/multi * 2.3e-3")
+        self.assertNotIn("ghost cutoff of", out)
+
+    def test_raised_for_the_user(self):
+        # no cutoff/multi at all (an ERROR asked for one before, and its own advice,
+        # rounded to 8 digits, failed the check again): the pair sets every collection's
+        out = self.check_same("comm_modify mode multi")
+        self.assertRegex(out, r"ghost cutoff of 2 collections set to 0.00222599")
+        # a user's value below the reach is raised too, including one at the reach
+        # printed to 8 digits
+        out = self.check_same("comm_modify mode multi cutoff/multi * 0.0022259921")
+        self.assertRegex(out, r"ghost cutoff of 2 collections set to")
 
 
 REMOVAL_STATS = STATS + ('variable vrem equal f_CAPILLARY_BRIDGES[9]\n'

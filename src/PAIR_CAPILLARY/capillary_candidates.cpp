@@ -1,0 +1,181 @@
+/* ----------------------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+   Bridge engine, unit "candidates" -- see capillary_candidates.h
+------------------------------------------------------------------------- */
+
+#include "capillary_candidates.h"
+
+#include "capillary_input.h"
+#include "capillary_law.h"
+#include "fix_capillary_bridge.h"
+
+#include "atom.h"
+#include "neigh_list.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+using Capillary::LiquidCoeff;
+
+/* ---------------------------------------------------------------------- */
+
+BridgeCandidates::BridgeCandidates(LAMMPS *lmp, const LiquidInput &in) :
+    Pointers(lmp), rmax_all(0.0), input(in), fixb(nullptr), liquid_index(-1)
+{
+}
+
+/* ----------------------------------------------------------------------
+   the largest radius of any type, and for each type the smallest volume of
+   a new bridge it could form (its smallest share bounds what it must hold)
+------------------------------------------------------------------------- */
+
+void BridgeCandidates::init(const double *maxrad_dynamic, const double *maxrad_frozen,
+                            FixCapillaryBridge *store, int index)
+{
+  fixb = store;
+  liquid_index = index;
+  const int ntypes = input.ntypes();
+  rmax_all = 0.0;
+  vmin_type.assign(ntypes + 1, HUGE_VAL);
+  for (int i = 1; i <= ntypes; i++)
+    rmax_all = MAX(rmax_all, MAX(maxrad_dynamic[i], maxrad_frozen[i]));
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      const LiquidCoeff &c = input.lc(i, j);
+      if (!c.cap) continue;
+      vmin_type[i] = MIN(vmin_type[i], c.vbridge);
+      vmin_type[j] = MIN(vmin_type[j], c.vbridge);
+    }
+}
+
+/* ----------------------------------------------------------------------
+   the homogeneous initial distribution: a bridge between every pair of
+   wet atoms whose gap is at most d_rupt, paid by both in proportion to
+   radius.  The wet local and ghost atoms are binned in cells of the bridge
+   reach, so the search is O(wet atoms), never all pairs.
+------------------------------------------------------------------------- */
+
+void BridgeCandidates::initial()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const double *liq = atom->dvector[liquid_index];
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+
+  // the largest reach of any pair of wet types
+  double reach = 0.0;
+  const int ntypes = input.ntypes();
+  for (int ti = 1; ti <= ntypes; ti++)
+    for (int tj = ti; tj <= ntypes; tj++)
+      if (input.lc(ti, tj).cap) reach = MAX(reach, 2.0 * rmax_all + input.lc(ti, tj).drupt);
+  std::vector<int> wet;
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (int j = 0; j < nall; j++)
+    if (liq[j] > 0.0) {
+      wet.push_back(j);
+      for (int d = 0; d < 3; d++) {
+        lo[d] = MIN(lo[d], x[j][d]);
+        hi[d] = MAX(hi[d], x[j][d]);
+      }
+    }
+  cand.clear();
+  if (!wet.empty() && reach > 0.0) {
+    // cells at least one reach wide, and no more cells than a few per wet atom
+    double cell = reach;
+    long nc[3];
+    for (;;) {
+      long total = 1;
+      for (int d = 0; d < 3; d++) {
+        nc[d] = (long) ((hi[d] - lo[d]) / cell) + 1;
+        total *= nc[d];
+      }
+      if (total <= 8 * (long) wet.size() + 64) break;
+      cell *= 1.5;
+    }
+    auto cell_of = [&](int j, long c[3]) {
+      for (int d = 0; d < 3; d++) c[d] = MIN(nc[d] - 1, (long) ((x[j][d] - lo[d]) / cell));
+    };
+    const long ncell = nc[0] * nc[1] * nc[2];
+    std::vector<int> head(ncell, -1), next(wet.size(), -1);
+    for (int k = (int) wet.size() - 1; k >= 0; k--) {
+      long c[3];
+      cell_of(wet[k], c);
+      const long id = (c[2] * nc[1] + c[1]) * nc[0] + c[0];
+      next[k] = head[id];
+      head[id] = k;
+    }
+    for (int i : wet) {
+      if (i >= nlocal) continue;
+      long c[3];
+      cell_of(i, c);
+      for (long cz = MAX(0L, c[2] - 1); cz <= MIN(nc[2] - 1, c[2] + 1); cz++)
+        for (long cy = MAX(0L, c[1] - 1); cy <= MIN(nc[1] - 1, c[1] + 1); cy++)
+          for (long cx = MAX(0L, c[0] - 1); cx <= MIN(nc[0] - 1, c[0] + 1); cx++)
+            for (int k = head[(cz * nc[1] + cy) * nc[0] + cx]; k >= 0; k = next[k]) {
+              const int j = wet[k];
+              if (tag[j] <= tag[i] && j < nlocal) continue;    // local pairs once
+              if (tag[j] == tag[i]) continue;
+              const int ti = type[i], tj = type[j];
+              const LiquidCoeff &lq = input.lc(ti, tj);
+              if (!lq.cap) continue;
+              const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1],
+                           dz = x[i][2] - x[j][2];
+              const double gap = sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
+              if (gap > lq.drupt) continue;
+              if (fixb->find_bridge(i, tag[j]) >= 0) continue;
+              const double v = lq.vbridge;
+              cand.push_back({i, j, v, Capillary::liquid_share(v, radius[i], radius[j]),
+                              Capillary::liquid_share(v, radius[j], radius[i])});
+            }
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   candidate new bridges: touching pairs of wet atoms, not yet bridged,
+   that can both pay their share; atoms with less liquid than any share
+   they could pay are skipped before their neighbours
+------------------------------------------------------------------------- */
+
+void BridgeCandidates::on_contact(NeighList *list, int **touch)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const double *liq = atom->dvector[liquid_index];
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  cand.clear();
+  const int inum = list->inum;
+  const int *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int ti = type[i];
+    // the smallest share i could pay: V_min R_i / (R_i + R_max), less a margin for round-off
+    if (!(liq[i] > 0.0) ||
+        liq[i] < (1.0 - 1e-12) * vmin_type[ti] * radius[i] / (radius[i] + rmax_all))
+      continue;
+    const int *jlist = firstneigh[i];
+    const int *touching = touch ? touch[i] : nullptr;
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      if (touching && !touching[jj]) continue;
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(liq[j] > 0.0)) continue;
+      const int tj = type[j];
+      const LiquidCoeff &lq = input.lc(ti, tj);
+      if (!lq.cap) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double radsum = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
+      if (fixb->find_bridge(i, tag[j]) >= 0) continue;
+      const double v = lq.vbridge;
+      const double si = Capillary::liquid_share(v, radius[i], radius[j]);
+      const double sj = Capillary::liquid_share(v, radius[j], radius[i]);
+      if (liq[i] < si || liq[j] < sj) continue;
+      cand.push_back({i, j, v, si, sj});
+    }
+  }
+}
+

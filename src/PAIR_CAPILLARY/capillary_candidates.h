@@ -1,0 +1,59 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   Bridge engine, unit "candidates": where new bridges may form.
+     - on contact: touching pairs of the parent style's neighbour list, both
+       wet, whose type pair has capillary, not yet bridged, each able to pay
+       its share (atoms that cannot pay the smallest share they could owe are
+       skipped before their neighbours are looked at);
+     - the initial distribution: every pair of wet atoms whose gap is at most
+       d_rupt, found in cells of the bridge reach among the wet local and
+       ghost atoms: O(wet atoms), never all pairs.
+   Owns the largest radius and the smallest new-bridge volume of each type
+   (from init) and this step's candidates.
+   Calls: input (coefficients), the store (existing bridges).  Called by:
+   the facade; the event protocol reads the candidates.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_CAPILLARY_CANDIDATES_H
+#define LMP_CAPILLARY_CANDIDATES_H
+
+#include "pointers.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixCapillaryBridge;
+class LiquidInput;
+class NeighList;
+
+class BridgeCandidates : protected Pointers {
+ public:
+  BridgeCandidates(LAMMPS *, const LiquidInput &);
+  struct Candidate {
+    int i, j;            // i owned, j owned or ghost
+    double v, si, sj;    // volume, shares of i and j
+  };
+  // the per-type extremes the search needs (init: the parent's largest radii per type)
+  void init(const double *maxrad_dynamic, const double *maxrad_frozen,
+            FixCapillaryBridge *store, int liquid_index);
+  double rmax_all;    // the largest radius of any type
+
+  // touch: the parent's contact flags of list (FixNeighHistory::firstflag), or nullptr
+  void on_contact(NeighList *list, int **touch);
+  void initial();
+  void clear() { cand.clear(); }
+  const std::vector<Candidate> &list() const { return cand; }
+
+ private:
+  const LiquidInput &input;
+  FixCapillaryBridge *fixb;
+  int liquid_index;
+  std::vector<double> vmin_type;    // smallest new-bridge volume of any wet pair of a type
+  std::vector<Candidate> cand;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,379 @@
+/* ----------------------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+   Bridge engine, unit "input" -- see capillary_input.h
+------------------------------------------------------------------------- */
+
+#include "capillary_input.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "math_const.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using Capillary::LiquidCoeff;
+
+static const int DEFAULT_MAXBRIDGE = 24;
+
+namespace {
+bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+LiquidInput::LiquidInput(LAMMPS *lmp, const std::string &style) :
+    Pointers(lmp), maxbridge(DEFAULT_MAXBRIDGE), formation(1), initial_mode(INITIAL_ONCE),
+    style_name(style), nt(0)
+{
+}
+
+/* ----------------------------------------------------------------------
+   a number, the whole word, with the same ERROR on every LAMMPS version
+   (utils::numeric of 2021 reads "1e" as 1, later ones word their own
+   messages); inf and nan are returned for the caller to judge
+------------------------------------------------------------------------- */
+
+double LiquidInput::strict_number(const char *s, const char *cmd, const char *what)
+{
+  char *end = nullptr;
+  const double v = strtod(s, &end);
+  if (end == s || *end != '\0') error->all(FLERR, "{}: {} '{}' is not a number", cmd, what, s);
+  return v;
+}
+
+/* ----------------------------------------------------------------------
+   pair_style ... [maxbridge N] [formation contact|none] [initial yes|no]
+------------------------------------------------------------------------- */
+
+int LiquidInput::settings_keyword(int narg, char **arg, int &iarg)
+{
+  const std::string kw = arg[iarg];
+  if (kw != "maxbridge" && kw != "formation" && kw != "initial") return 0;
+  if (iarg + 2 > narg)
+    error->all(FLERR, "Illegal pair_style {} command: {} needs a value", style_name, kw);
+  const std::string val = arg[iarg + 1];
+  if (kw == "maxbridge") {
+    maxbridge = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+    if (maxbridge < 1 || maxbridge > 1000)
+      error->all(FLERR, "Illegal pair_style {} command: maxbridge {} must be between 1 and 1000",
+                 style_name, val);
+  } else if (kw == "formation") {
+    if (val == "contact") formation = 1;
+    else if (val == "none") formation = 0;
+    else
+      error->all(FLERR, "Illegal pair_style {} command: formation {} is not 'contact' or 'none'",
+                 style_name, val);
+  } else {
+    // given again between runs, 'initial yes' asks for a distribution at the next run
+    if (val == "yes") initial_mode = INITIAL_NEXT;
+    else if (val == "no") initial_mode = INITIAL_NEVER;
+    else
+      error->all(FLERR, "Illegal pair_style {} command: initial {} is not 'yes' or 'no'",
+                 style_name, val);
+  }
+  iarg += 2;
+  return 1;
+}
+
+/* ----------------------------------------------------------------------
+   restart: the engine's pair_style settings.  Files before the formation
+   and initial keywords hold maxbridge alone (> 0); this layout starts with
+   -1, then maxbridge, formation, initial mode.
+------------------------------------------------------------------------- */
+
+void LiquidInput::write_settings(FILE *fp)
+{
+  const int list[4] = {-1, maxbridge, formation, initial_mode};
+  fwrite(list, sizeof(int), 4, fp);
+}
+
+void LiquidInput::read_settings(FILE *fp)
+{
+  int list[4] = {0, DEFAULT_MAXBRIDGE, 1, INITIAL_ONCE};
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &list[0], sizeof(int), 1, fp, nullptr, error);
+    if (list[0] < 0) utils::sfread(FLERR, &list[1], sizeof(int), 3, fp, nullptr, error);
+    else list[1] = list[0];
+  }
+  MPI_Bcast(list, 4, MPI_INT, 0, world);
+  maxbridge = list[1];
+  formation = list[2];
+  initial_mode = list[3];
+}
+
+/* ----------------------------------------------------------------------
+   split pair_coeff args into the contact part (returned, for the parent
+   style) and the liquid keywords (parsed here)
+
+   capillary gamma_s theta_deg | capillary liquid NAME [file F]
+   model NAME   volume V_b   decay c
+   lubrication eta delta0 | lubrication liquid NAME delta0 [file F]
+------------------------------------------------------------------------- */
+
+std::vector<char *> LiquidInput::coeff(int narg, char **arg)
+{
+  const std::string cmdname = "pair_coeff " + style_name;
+  const char *cmd = cmdname.c_str();
+  if (narg < 2) error->all(FLERR, "Incorrect args for {}: too few", cmd);
+  allocate();
+  {
+    std::string line;
+    for (int k = 0; k < narg; k++) line += std::string(k ? " " : "") + arg[k];
+    coeff_history.push_back(line);
+  }
+  std::vector<char *> contact = {arg[0], arg[1]};
+
+  int has_cap = 0, has_lub = 0, has_vol = 0, has_model = 0, model = Capillary::RICHEFEU;
+  double g = 0.0, th_deg = 0.0, vb = 0.0, c = 0.9, visc = 0.0, d0 = 0.0;
+
+  auto need = [&](int iarg, int n, const char *kw) {
+    if (iarg + n > narg) error->all(FLERR, "{}: keyword {} needs {} value(s)", cmd, kw, n - 1);
+  };
+  // a number that must be finite: inf, nan and overflow (1e400) get the same ERROR on
+  // every LAMMPS version (utils::numeric accepts some of them in 2021, not later)
+  auto num = [&](const char *s, const char *what) {
+    const double v = strict_number(s, cmd, what);
+    if (!std::isfinite(v)) error->all(FLERR, "{}: {} {} must be finite", cmd, what, s);
+    return v;
+  };
+
+  int iarg = 2;
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (kw == "capillary") {
+      need(iarg, 3, "capillary");
+      if (strcmp(arg[iarg + 1], "liquid") == 0) {
+        std::string file = "liquids.capillary";
+        int n = 3;
+        if (iarg + 4 < narg && strcmp(arg[iarg + 3], "file") == 0) {
+          file = arg[iarg + 4];
+          n = 5;
+        }
+        double le;
+        lookup_liquid(cmd, arg[iarg + 2], file, g, le, th_deg);
+        iarg += n;
+      } else {
+        g = num(arg[iarg + 1], "surface tension");
+        th_deg = num(arg[iarg + 2], "contact angle");
+        iarg += 3;
+      }
+      if (!finite_nonneg(g))
+        error->all(FLERR, "{}: surface tension {} must be finite and >= 0", cmd, g);
+      if (!std::isfinite(th_deg) || th_deg < 0.0 || th_deg >= 90.0)
+        error->all(FLERR, "{}: contact angle {} deg must be in [0, 90)", cmd, th_deg);
+      has_cap = 1;
+    } else if (kw == "model") {
+      need(iarg, 2, "model");
+      const std::string name = arg[iarg + 1];
+      if (name == "richefeu") model = Capillary::RICHEFEU;
+      else if (name == "willett") model = Capillary::WILLETT;
+      else if (name == "rabinovich") model = Capillary::RABINOVICH;
+      else if (name == "young-laplace") model = Capillary::YOUNG_LAPLACE;
+      else
+        error->all(FLERR, "{}: unknown capillary model {} (richefeu, willett, rabinovich, "
+                   "young-laplace)", cmd, name);
+      has_model = 1;
+      iarg += 2;
+    } else if (kw == "volume") {
+      need(iarg, 2, "volume");
+      vb = num(arg[iarg + 1], "bridge volume");
+      if (!std::isfinite(vb) || vb <= 0.0)
+        error->all(FLERR, "{}: bridge volume {} must be finite and > 0", cmd, arg[iarg + 1]);
+      has_vol = 1;
+      iarg += 2;
+    } else if (kw == "decay") {
+      need(iarg, 2, "decay");
+      c = num(arg[iarg + 1], "decay prefactor");
+      if (!std::isfinite(c) || c <= 0.0)
+        error->all(FLERR, "{}: decay prefactor {} must be finite and > 0", cmd, arg[iarg + 1]);
+      iarg += 2;
+    } else if (kw == "lubrication") {
+      need(iarg, 3, "lubrication");
+      if (strcmp(arg[iarg + 1], "liquid") == 0) {
+        need(iarg, 4, "lubrication liquid");
+        std::string file = "liquids.capillary";
+        int n = 4;
+        if (iarg + 5 < narg && strcmp(arg[iarg + 4], "file") == 0) {
+          file = arg[iarg + 5];
+          n = 6;
+        }
+        double lg, lth;
+        lookup_liquid(cmd, arg[iarg + 2], file, lg, visc, lth);
+        d0 = num(arg[iarg + 3], "asperity length delta0");
+        iarg += n;
+      } else {
+        visc = num(arg[iarg + 1], "viscosity");
+        d0 = num(arg[iarg + 2], "asperity length delta0");
+        iarg += 3;
+      }
+      if (!finite_nonneg(visc))
+        error->all(FLERR, "{}: viscosity {} must be finite and >= 0", cmd, visc);
+      if (!std::isfinite(d0) || d0 <= 0.0)
+        error->all(FLERR, "{}: asperity length delta0 {} must be finite and > 0", cmd, d0);
+      has_lub = 1;
+    } else {
+      contact.push_back(arg[iarg]);
+      iarg++;
+    }
+  }
+
+  if (has_lub && !has_cap)
+    error->all(FLERR, "{}: lubrication acts only through bridges: add 'capillary ...'", cmd);
+  if ((has_cap || has_lub) && !has_vol)
+    error->all(FLERR, "{}: capillary/lubrication need the bridge volume: add 'volume V_b'", cmd);
+  if (has_model && !has_cap)
+    error->all(FLERR, "{}: 'model' given without 'capillary gamma_s theta'", cmd);
+  if (has_vol && !has_cap)
+    error->all(FLERR, "{}: 'volume' given without 'capillary gamma_s theta'", cmd);
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  LiquidCoeff lq;
+  lq.set = 1;
+  lq.cap = has_cap;
+  lq.model = model;
+  lq.lub = has_lub && visc > 0.0;
+  lq.gamma_s = g;
+  lq.theta = th_deg * MathConst::MY_PI / 180.0;
+  lq.vbridge = vb;
+  lq.cdecay = c;
+  lq.eta = visc;
+  lq.delta0 = d0;
+  lq.derive();
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) lcw(i, j) = lq;
+  return contact;
+}
+
+/* ----------------------------------------------------------------------
+   a named liquid of the liquids file: surface tension, viscosity, contact
+   angle (degrees); read by rank 0, the same values or ERROR on every rank
+------------------------------------------------------------------------- */
+
+void LiquidInput::lookup_liquid(const char *cmd, const std::string &name, const std::string &file,
+                                double &lg, double &leta, double &lth)
+{
+  std::string path = utils::get_potential_file_path(file);
+  if (path.empty())
+    error->all(FLERR, "{}: cannot find liquid file {} (set LAMMPS_POTENTIALS or give "
+               "'file PATH')", cmd, file);
+  int found = 0;    // 1 found, -1 found with a malformed number
+  std::string badword;
+  if (comm->me == 0) {
+    FILE *fp = fopen(path.c_str(), "r");
+    char line[1024];
+    while (fp && fgets(line, sizeof(line), fp)) {
+      auto words = utils::split_words(utils::trim_comment(line));
+      if (words.size() < 4 || words[0] != name) continue;
+      found = 1;
+      double *dst[3] = {&lg, &leta, &lth};
+      for (int k = 0; k < 3; k++) {
+        // strtod, not std::stod: an overflow (1e400) must be an ERROR, not an exception
+        const char *w = words[k + 1].c_str();
+        char *end = nullptr;
+        const double v = strtod(w, &end);
+        if (!utils::is_double(words[k + 1]) || end == w || *end != '\0' || !std::isfinite(v)) {
+          found = -1;
+          badword = words[k + 1];
+          break;
+        }
+        *dst[k] = v;
+      }
+      break;
+    }
+    if (fp) fclose(fp);
+  }
+  MPI_Bcast(&found, 1, MPI_INT, 0, world);
+  if (found == 0) error->all(FLERR, "{}: liquid {} not found in {}", cmd, name, path);
+  if (found < 0) {
+    int n = (int) badword.size();
+    MPI_Bcast(&n, 1, MPI_INT, 0, world);
+    badword.resize(n);
+    MPI_Bcast(&badword[0], n, MPI_CHAR, 0, world);
+    error->all(FLERR, "{}: liquid {} in {} has a malformed number '{}'", cmd, name, path,
+               badword);
+  }
+  MPI_Bcast(&lg, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&leta, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&lth, 1, MPI_DOUBLE, 0, world);
+}
+
+/* ----------------------------------------------------------------------
+   restart: every pair_coeff line, replayed by the pair style on read
+------------------------------------------------------------------------- */
+
+void LiquidInput::write_coeff_history(FILE *fp)
+{
+  int n = (int) coeff_history.size();
+  fwrite(&n, sizeof(int), 1, fp);
+  for (const std::string &line : coeff_history) {
+    int len = (int) line.size();
+    fwrite(&len, sizeof(int), 1, fp);
+    fwrite(line.data(), 1, len, fp);
+  }
+}
+
+void LiquidInput::replay_coeff_history(FILE *fp, const std::function<void(int, char **)> &coeff)
+{
+  std::vector<std::string> lines;
+  int n = 0;
+  if (comm->me == 0) utils::sfread(FLERR, &n, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&n, 1, MPI_INT, 0, world);
+  for (int k = 0; k < n; k++) {
+    int len = 0;
+    if (comm->me == 0) utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
+    MPI_Bcast(&len, 1, MPI_INT, 0, world);
+    std::vector<char> buf(len + 1, '\0');
+    if (comm->me == 0 && len) utils::sfread(FLERR, buf.data(), 1, len, fp, nullptr, error);
+    MPI_Bcast(buf.data(), len + 1, MPI_CHAR, 0, world);
+    lines.emplace_back(buf.data());
+  }
+  for (const std::string &line : lines) {
+    std::vector<std::string> words = utils::split_words(line);
+    std::vector<char *> argv;
+    for (std::string &w : words) argv.push_back(&w[0]);
+    coeff((int) argv.size(), argv.data());
+  }
+}
+
+/* ----------------------------------------------------------------------
+   mix: a type pair not set explicitly inherits the liquid coefficients
+   only when i,i and j,j agree; otherwise it stays dry
+------------------------------------------------------------------------- */
+
+void LiquidInput::mix(int i, int j)
+{
+  allocate();
+  if (!lc(i, j).set) {
+    const LiquidCoeff &a = lc(i, i), &b = lc(j, j);
+    LiquidCoeff m;    // dry
+    if (a.set && b.set && a.same_liquid(b)) {
+      m = a;
+      m.set = 0;
+    }
+    lcw(i, j) = m;
+  }
+  lcw(j, i) = lc(i, j);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void LiquidInput::allocate()
+{
+  if (!coeffs.empty()) return;
+  nt = atom->ntypes;
+  coeffs.assign((size_t) (nt + 1) * (nt + 1), LiquidCoeff());
+}
+
+int LiquidInput::has_capillary() const
+{
+  for (const LiquidCoeff &c : coeffs)
+    if (c.cap) return 1;
+  return 0;
+}
+

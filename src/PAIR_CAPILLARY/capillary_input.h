@@ -1,0 +1,81 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   Bridge engine, unit "input": what the user asked for.
+   Owns the pair_style settings of the liquid model (maxbridge, formation,
+   initial), the liquid coefficients of every type pair (one LiquidCoeff
+   each, mixed in mix()), the lookup of named liquids in the liquids file,
+   and every pair_coeff line for restart files.
+   Calls no other unit.  Called by the engine facade (parsing, mixing,
+   restart); read by every other unit (coefficients, settings).
+------------------------------------------------------------------------- */
+
+#ifndef LMP_CAPILLARY_INPUT_H
+#define LMP_CAPILLARY_INPUT_H
+
+#include "pointers.h"
+
+#include "capillary_coeffs.h"
+
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class LiquidInput : protected Pointers {
+ public:
+  LiquidInput(LAMMPS *, const std::string &style);
+
+  const std::string &style() const { return style_name; }
+
+  // ---- pair_style: maxbridge N, formation contact|none, initial yes|no ----
+  // consumes the keyword at arg[iarg] and returns 1, else returns 0; a keyword not given
+  // keeps its value when pair_style is given again
+  int settings_keyword(int narg, char **arg, int &iarg);
+  void write_settings(FILE *);
+  void read_settings(FILE *);
+  int maxbridge;    // the most bridges one atom may carry
+  int formation;    // 1: new bridges form on contact (default); 0: only the initial ones
+  // the initial distribution: once, at the set-up of the first run (ONCE, the default);
+  // at the set-up of the next run even if made before ('initial yes' given again); never
+  enum { INITIAL_ONCE = 0, INITIAL_NEXT = 1, INITIAL_NEVER = 2 };
+  int initial_mode;
+
+  // ---- pair_coeff ----
+  // parses and stores the liquid keywords; returns the other words (the two type
+  // arguments first) for the parent style's coeff()
+  std::vector<char *> coeff(int narg, char **arg);
+  // restart: every pair_coeff line, replayed through the pair style's coeff()
+  void write_coeff_history(FILE *);
+  void replay_coeff_history(FILE *, const std::function<void(int, char **)> &coeff);
+
+  // ---- mixing (init_one): a pair not set explicitly inherits the liquid only when
+  //      i,i and j,j agree; otherwise it stays dry ----
+  void mix(int i, int j);
+
+  // ---- the coefficients ----
+  void allocate();
+  int ntypes() const { return nt; }
+  int has_capillary() const;
+  const Capillary::LiquidCoeff &lc(int i, int j) const { return coeffs[i * (nt + 1) + j]; }
+  double memory_usage() const { return (double) coeffs.size() * sizeof(Capillary::LiquidCoeff); }
+
+  // a number, the whole word, with the same ERROR on every LAMMPS version
+  double strict_number(const char *s, const char *cmd, const char *what);
+
+ private:
+  std::string style_name;
+  int nt;
+  std::vector<Capillary::LiquidCoeff> coeffs;    // (nt+1)^2, index i*(nt+1)+j
+  Capillary::LiquidCoeff &lcw(int i, int j) { return coeffs[i * (nt + 1) + j]; }
+  std::vector<std::string> coeff_history;
+  // surface tension, viscosity and contact angle (degrees) of a named liquid
+  void lookup_liquid(const char *cmd, const std::string &name, const std::string &file,
+                     double &gamma, double &eta, double &theta_deg);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

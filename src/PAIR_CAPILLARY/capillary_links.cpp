@@ -1,0 +1,374 @@
+/* ----------------------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+   Bridge engine, unit "links" -- see capillary_links.h
+------------------------------------------------------------------------- */
+
+#include "capillary_links.h"
+
+#include "capillary_input.h"
+#include "capillary_lammps_compat.h"
+#include "capillary_laws.h"
+#include "fix_capillary_bridge.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "force.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "update.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+
+/* ---------------------------------------------------------------------- */
+
+BridgeLinks::BridgeLinks(LAMMPS *lmp, Pair *p, const LiquidInput &in, const BridgeLaws &lw) :
+    Pointers(lmp), recompute_constants(0), any_wet(0), missing_partner(0), nonfinite({0, 0}),
+    owner(p), input(in), laws(lw), fixb(nullptr), liquid_index(-1), map_stamp(-1), dirty(1),
+    links_dt(-1.0), nold(0)
+{
+}
+
+void BridgeLinks::attach(FixCapillaryBridge *store, int index)
+{
+  fixb = store;
+  liquid_index = index;
+  map_stamp = -1;
+  dirty = 1;
+}
+
+/* ----------------------------------------------------------------------
+after re-neighbouring (collective): the ghosts' free liquid and bridge
+   counts, the partner map of the new indices, the links
+------------------------------------------------------------------------- */
+
+void BridgeLinks::rebuild()
+{
+  CapillaryCompat::forward_comm(comm, fixb);
+  map_stamp = neighbor->lastcall;
+  build_map();
+  build_links();
+  fixb->update_output();    // atoms were exchanged or sorted: the per-atom counts follow
+}
+
+int BridgeLinks::stale() const
+{
+  return neighbor->lastcall != map_stamp;
+}
+
+void BridgeLinks::refresh()
+{
+  if (stale()) rebuild();
+  else if (dirty || recompute_constants || update->dt != links_dt) build_links();
+}
+
+void BridgeLinks::build_map()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const double *liq = atom->dvector[liquid_index];
+  const tagint *tag = atom->tag;
+  int n = 0, mine = 0;
+  for (int i = 0; i < nall; i++)
+    if (liq[i] > 0.0 || fixb->nbridge[i] > 0) {
+      n++;
+      if (i < nlocal) mine = 1;
+    }
+  MPI_Allreduce(&mine, &any_wet, 1, MPI_INT, MPI_MAX, world);
+  fixb->comm_bytes += (double) sizeof(int);
+  tagmap.reset(nall, n);
+  // from the top, so that each ID's chain starts at its lowest index (the owned atom)
+  for (int i = nall - 1; i >= 0; i--)
+    if (liq[i] > 0.0 || fixb->nbridge[i] > 0) tagmap.insert(tag[i], i);
+}
+
+int BridgeLinks::closest_partner(int i, tagint jtag) const
+{
+  int j = tagmap.first(jtag);
+  if (j < 0) return -1;
+  double **x = atom->x;
+  int best = -1;
+  double rbest = HUGE_VAL;
+  for (; j >= 0; j = tagmap.next_of(j)) {
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    if (rsq < rbest) {
+      rbest = rsq;
+      best = j;
+    }
+  }
+  return best;
+}
+
+/* ----------------------------------------------------------------------
+   which rank evaluates a bridge: with newton on the owner of the lower ID
+   (its force on a ghost partner is reverse-communicated); with newton off
+   both owners, each for its own atom, and a pair of owned atoms once
+------------------------------------------------------------------------- */
+
+int BridgeLinks::keep_link(int i, int j) const
+{
+  const tagint *tag = atom->tag;
+  if (j < atom->nlocal || force->newton_pair) return tag[i] < tag[j];
+  return 1;
+}
+
+BridgeLinks::Link BridgeLinks::make_link(int i, int j, double vb) const
+{
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int ti = atom->type[i], tj = atom->type[j];
+  Link l;
+  l.i = i;
+  l.j = j;
+  l.model = (short) input.lc(ti, tj).model;
+  l.both = (j < atom->nlocal || force->newton_pair) ? 1 : 0;
+  l.jtag = atom->tag[j];
+  l.vb = vb;
+  l.b = Capillary::bridge_constants(input.lc(ti, tj), vb, radius[i], radius[j], rmass[i],
+                                    rmass[j], update->dt);
+  return l;
+}
+
+void BridgeLinks::build_links()
+{
+  links.clear();
+  missing_partner = 0;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    for (int m = 0; m < fixb->nbridge[i]; m++) {
+      const tagint jt = fixb->partner[i][m];
+      const int j = closest_partner(i, jt);
+      if (j < 0) {
+        missing_partner = 1;
+        continue;
+      }
+      if (keep_link(i, j)) links.push_back(make_link(i, j, fixb->volume[i][m]));
+    }
+  dirty = 0;
+  links_dt = update->dt;
+}
+
+// the force fpair * (dx, dy, dz) on i, its opposite on j (on the owned atom only for a
+// ghost partner with newton off: its owner evaluates the other side)
+static inline void push_force(double **f, int i, int j, int both, double fx, double fy,
+                              double fz)
+{
+  f[i][0] += fx;
+  f[i][1] += fy;
+  f[i][2] += fz;
+  if (both) {
+    f[j][0] -= fx;
+    f[j][1] -= fy;
+    f[j][2] -= fz;
+  }
+}
+
+// the pair virial of a link, half on each atom; half in all for a ghost partner with
+// newton off (its owner adds the other half).  Only on steps that need a virial.
+void BridgeLinks::tally_virial(const Link &l, double dx, double dy, double dz, double fx,
+                                double fy, double fz)
+{
+  Pair *p = owner;
+  const double w = l.both ? 1.0 : 0.5;
+  const double vv[6] = {dx * fx, dy * fy, dz * fz, dx * fy, dx * fz, dy * fz};
+  if (p->vflag_global)
+    for (int c = 0; c < 6; c++) p->virial[c] += w * vv[c];
+  if (p->vflag_atom) {
+    for (int c = 0; c < 6; c++) p->vatom[l.i][c] += 0.5 * vv[c];
+    if (l.both)
+      for (int c = 0; c < 6; c++) p->vatom[l.j][c] += 0.5 * vv[c];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the pass over the links: each bridge once.  Ruptures (gap > d_rupt,
+   judged by the owner of the lower ID) and non-finite positions or
+   velocities are found; every other bridge gets its force at once, except
+   those whose lubrication bound could depend on this step's bridge counts
+   (Z changes with the events) and, with newton off, those whose rupture
+   the partner's owner judges: they wait until after the events.
+------------------------------------------------------------------------- */
+
+void BridgeLinks::pass()
+{
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const int vflag = owner->vflag_either;
+  const tagint *tag = atom->tag;
+  rupt.clear();
+  ruptured.clear();
+  deferred.clear();
+  nonfinite = {0, 0};
+  nold = (int) links.size();
+  const double zmax = input.maxbridge;
+  const int n = (int) links.size();
+  for (int k = 0; k < n; k++) {
+    const Link &l = links[k];
+    const int i = l.i, j = l.j;
+    if (tag[i] > l.jtag) {    // newton off only
+      deferred.push_back(k);
+      continue;
+    }
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    // a non-finite position (x * 0 == 0 holds for every finite x, fails for inf and
+    // NaN) or, below, a non-finite force (a velocity through the lubrication) stops
+    // the run at this step's reduction, before anything is applied or printed
+    if (!(rsq <= l.b.cutsq)) {
+      if (!(rsq * 0.0 == 0.0)) {
+        if (nonfinite.first == 0 || tag[i] < nonfinite.first) nonfinite = {tag[i], l.jtag};
+        continue;
+      }
+      rupt.push_back({i, j});
+      ruptured.push_back(k);
+      continue;
+    }
+    const double r = sqrt(rsq);
+    const double rinv = 1.0 / r;
+    const double gap = r - l.b.radsum;
+    const double fc = (l.model == Capillary::RICHEFEU) ? Capillary::richefeu_cached(gap, l.b)
+                                                       : capillary_magnitude(l, gap);
+    double fl = 0.0;
+    if (l.b.lubc > 0.0) {
+      const double c = l.b.lubc / ((gap > 0.0 ? gap : 0.0) + l.b.delta0);
+      if (c * zmax >= l.b.cmax1) {
+        deferred.push_back(k);
+        continue;
+      }
+      // the bound m_eff / (Z dt) is above c for any Z <= maxbridge: Reynolds' law
+      const double vn = -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy +
+                          (v[i][2] - v[j][2]) * dz) * rinv;
+      fl = c * vn;
+    }
+    const double fpair = (fl - fc) * rinv;
+    if (!(fpair * 0.0 == 0.0)) {
+      if (nonfinite.first == 0 || tag[i] < nonfinite.first) nonfinite = {tag[i], l.jtag};
+      continue;
+    }
+    const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
+    push_force(f, i, j, l.both, fx, fy, fz);
+    if (vflag) tally_virial(l, dx, dy, dz, fx, fy, fz);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the capillary force magnitude of a link (>= 0, attractive): the default
+   law from the cached constants, the others from their formulas
+------------------------------------------------------------------------- */
+
+double BridgeLinks::capillary_magnitude(const Link &l, double gap) const
+{
+  if (l.model == Capillary::RICHEFEU) return Capillary::richefeu_cached(gap, l.b);
+  return laws.closed_form(l.model, gap, l.i, l.j, l.vb, l.jtag);
+}
+
+/* ----------------------------------------------------------------------
+   one link's force from scratch (deferred and new links), with the bridge
+   counts of now, and its application
+------------------------------------------------------------------------- */
+
+void BridgeLinks::link_terms(const Link &l, double dx, double dy, double dz, double r,
+                              double &fc, double &fl) const
+{
+  double **v = atom->v;
+  const int *nb = fixb->nbridge;
+  const int i = l.i, j = l.j;
+  const double gap = r - l.b.radsum;
+  fc = capillary_magnitude(l, gap);
+  fl = 0.0;
+  if (l.b.lubc > 0.0) {
+    const double vn = -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy +
+                        (v[i][2] - v[j][2]) * dz) * (1.0 / r);
+    fl = Capillary::lubrication_cached(gap, vn, nb[i] > nb[j] ? nb[i] : nb[j], l.b);
+  }
+}
+
+void BridgeLinks::apply_link(const Link &l)
+{
+  double **x = atom->x;
+  const int i = l.i, j = l.j;
+  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+  const double r = sqrt(dx * dx + dy * dy + dz * dz);
+  double fc, fl;
+  link_terms(l, dx, dy, dz, r, fc, fl);
+  const double fpair = (fl - fc) * (1.0 / r);
+  const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
+  push_force(atom->f, i, j, l.both, fx, fy, fz);
+  if (owner->vflag_either) tally_virial(l, dx, dy, dz, fx, fy, fz);
+}
+
+/* ----------------------------------------------------------------------
+   single(): the bridge terms of i-j, if a bridge links them, from the
+   same constants and kernel as the force pass
+------------------------------------------------------------------------- */
+
+void BridgeLinks::single(int i, int j, double rsq, double &fforce, double *out) const
+{
+  out[0] = out[1] = out[2] = 0.0;
+  const int m = fixb->find_bridge(i, atom->tag[j]);
+  if (m < 0) return;
+  double **x = atom->x;
+  const Link l = make_link(i, j, fixb->volume[i][m]);
+  const double r = sqrt(rsq);
+  double fc, fl;
+  link_terms(l, x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2], r, fc, fl);
+  fforce += (fl - fc) / r;
+  out[0] = -fc;
+  out[1] = fl;
+  out[2] = l.vb;
+}
+
+/* ----------------------------------------------------------------------
+   one bridge's state for output (compute capillary/bridges): the same
+   partner lookup, constants and kernel as the force pass
+------------------------------------------------------------------------- */
+
+int BridgeLinks::bridge_state(int i, int m, double &gap, double &fc, double &fl) const
+{
+  const int j = closest_partner(i, fixb->partner[i][m]);
+  gap = fc = fl = 0.0;
+  if (j < 0) return -1;
+  double **x = atom->x;
+  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+  const double r = sqrt(dx * dx + dy * dy + dz * dz);
+  const Link l = make_link(i, j, fixb->volume[i][m]);
+  link_terms(l, dx, dy, dz, r, fc, fl);
+  gap = r - l.b.radsum;
+  return j;
+}
+
+/* ----------------------------------------------------------------------
+   this step's new bridges (the event protocol) and, after the events, the
+   forces that waited for them: the deferred links and the new ones, with
+   this step's bridge counts; then the ruptured links go
+------------------------------------------------------------------------- */
+
+void BridgeLinks::add(int i, int j, double vb)
+{
+  if (keep_link(i, j)) links.push_back(make_link(i, j, vb));
+}
+
+void BridgeLinks::finish()
+{
+  for (int k : deferred) {
+    const Link &l = links[k];
+    // newton off, a ghost partner of lower ID: its owner judged the rupture
+    if (atom->tag[l.i] > l.jtag && fixb->find_bridge(l.i, l.jtag) < 0) continue;
+    apply_link(l);
+  }
+  for (int k = nold; k < (int) links.size(); k++) apply_link(links[k]);
+  // from the top: the last link fills each hole
+  for (auto k = ruptured.rbegin(); k != ruptured.rend(); ++k) {
+    links[*k] = links.back();
+    links.pop_back();
+  }
+  ruptured.clear();
+  deferred.clear();
+  nold = (int) links.size();
+}
+
+/* ---------------------------------------------------------------------- */
+
+double BridgeLinks::memory_usage() const
+{
+  return tagmap.bytes() + (double) links.capacity() * sizeof(Link);
+}

@@ -1,0 +1,116 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   Bridge engine, unit "links": the bridges this rank evaluates, and the
+   force pass over them (the hot loop).
+   Owns, between two re-neighbourings, the ID -> index map of wet or bridged
+   local and ghost atoms and the links: one per bridge this rank evaluates,
+   with its local atom, the closest image of its partner and its constants
+   (capillary_kernel.h), made once.  Per step, pass() finds the ruptures and
+   the non-finite bridges and applies every other bridge force at once;
+   finish() applies the forces that waited for the step's events and drops
+   the ruptured links.  single() and bridge_state() use the same kernel.
+   Calls: input (coefficients), laws (non-default laws), the store (records).
+   Called by: the facade (the step), candidates and the event protocol (map
+   lookups, new links), removal (map lookups, links made again).
+------------------------------------------------------------------------- */
+
+#ifndef LMP_CAPILLARY_LINKS_H
+#define LMP_CAPILLARY_LINKS_H
+
+#include "pointers.h"
+
+#include "capillary_kernel.h"
+#include "capillary_tag_map.h"
+
+#include <utility>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class BridgeLaws;
+class FixCapillaryBridge;
+class LiquidInput;
+class Pair;
+
+class BridgeLinks : protected Pointers {
+ public:
+  BridgeLinks(LAMMPS *, Pair *owner, const LiquidInput &, const BridgeLaws &);
+
+  // where the liquid and the bridge records live (set by the facade at init)
+  void attach(FixCapillaryBridge *store, int liquid_index);
+  void invalidate() { map_stamp = -1; }    // the map is made again before the next use
+  void make_again() { dirty = 1; }         // the links are made again at the next step
+  int recompute_constants;                 // fix adapt: radii may change every step
+
+  // ---- between re-neighbourings ----
+  // collective: after a re-neighbouring the ghosts' free liquid and bridge counts, the
+  // map and the links; otherwise the links again if they were invalidated or must
+  // follow fix adapt or a new time step
+  void refresh();
+  int stale() const;
+  void rebuild();                                 // collective
+  int any_wet;    // some atom anywhere was wet or bridged at the last rebuild
+  int closest_partner(int i, tagint jtag) const;  // local/ghost index, or -1
+
+  // ---- per step ----
+  struct Rupture {
+    int i, j;    // the link's owned atom (the lower ID) and the partner's index
+  };
+  void pass();
+  const std::vector<Rupture> &ruptures() const { return rupt; }
+  int missing_partner;                    // 1: a bridge partner is not among the ghosts
+  std::pair<tagint, tagint> nonfinite;    // lowest-ID bridge with a non-finite gap or velocity
+  // a new bridge of owned atom i to the image j of its partner: a link if this rank
+  // evaluates it; its force is applied by finish()
+  void add(int i, int j, double vb);
+  void finish();
+
+  // ---- outputs ----
+  void single(int i, int j, double rsq, double &fforce, double *out) const;
+  int bridge_state(int i, int m, double &gap, double &fc, double &fl) const;
+  double memory_usage() const;
+
+ private:
+  Pair *owner;
+  const LiquidInput &input;
+  const BridgeLaws &laws;
+  FixCapillaryBridge *fixb;
+  int liquid_index;
+
+  Capillary::TagIndexMap<tagint> tagmap;    // wet or bridged local and ghost atoms
+  bigint map_stamp;
+  // a bridge this rank evaluates: local atom i, the closest image j of its partner
+  struct Link {
+    int i, j;
+    short model;
+    short both;    // 1: the force is applied to j too (j owned, or newton on)
+    tagint jtag;
+    double vb;
+    Capillary::BridgeConstants b;
+  };
+  std::vector<Link> links;
+  int dirty;
+  double links_dt;
+  int nold;                       // links before this step's new ones
+  std::vector<Rupture> rupt;
+  std::vector<int> ruptured;      // indices of links that ruptured this step
+  std::vector<int> deferred;      // links whose force waits for the events
+
+  void build_map();
+  void build_links();
+  int keep_link(int i, int j) const;
+  Link make_link(int i, int j, double vb) const;
+  double capillary_magnitude(const Link &l, double gap) const;
+  // capillary and lubrication magnitudes of a link at separation (dx, dy, dz), r, with
+  // the bridge counts of now (deferred and new links, single(), the bridge compute)
+  void link_terms(const Link &l, double dx, double dy, double dz, double r, double &fc,
+                  double &fl) const;
+  void apply_link(const Link &l);
+  void tally_virial(const Link &l, double dx, double dy, double dz, double fx, double fy,
+                    double fz);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,325 @@
+/* ----------------------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+   Bridge engine, unit "event protocol" -- see capillary_protocol.h
+------------------------------------------------------------------------- */
+
+#include "capillary_protocol.h"
+
+#include "capillary_input.h"
+#include "capillary_lammps_compat.h"
+#include "fix_capillary_bridge.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "update.h"
+
+#include <algorithm>
+
+using namespace LAMMPS_NS;
+using Entry = Capillary::LedgerEntry<tagint>;
+
+/* ----------------------------------------------------------------------
+   the message board
+------------------------------------------------------------------------- */
+
+void MessageBoard::reset(int nall)
+{
+  for (int a : touched)
+    if (a < (int) head.size()) head[a] = -1;
+  touched.clear();
+  if ((int) head.size() < nall) head.resize(nall, -1);
+  msgs.clear();
+  link.clear();
+  sent.clear();
+}
+
+void MessageBoard::post(int a, int kind, tagint jtag, double v, double s)
+{
+  if (head[a] < 0) touched.push_back(a);
+  msgs.push_back({a, kind, jtag, v, s});
+  link.push_back(head[a]);
+  sent.push_back(0);
+  head[a] = (int) msgs.size() - 1;
+}
+
+bigint MessageBoard::pending(int nlocal) const
+{
+  bigint n = 0;
+  for (int a : touched)
+    if (a >= nlocal)
+      for (int k = head[a]; k >= 0; k = link[k]) n += !sent[k];
+  return n;
+}
+
+// per swap: the number of messages, then per message (offset in the swap * 4 + kind,
+// partner, volume, share); what does not fit in SLOT doubles per atom of the swap stays
+// for the next comm
+int MessageBoard::pack(int n, int first, double *buf)
+{
+  if (n == 0) return 0;    // the receiver expects nothing (comm_style tiled sends n)
+  const int cap = SLOT * n;
+  int m = 1, count = 0;
+  for (int a : touched) {
+    if (a < first || a >= first + n) continue;
+    for (int k = head[a]; k >= 0; k = link[k]) {
+      if (sent[k]) continue;
+      if (m + 4 > cap) break;
+      const Message &msg = msgs[k];
+      buf[m++] = 4.0 * (a - first) + msg.kind;
+      buf[m++] = ubuf(msg.partner).d;
+      buf[m++] = msg.v;
+      buf[m++] = msg.share;
+      sent[k] = 1;
+      count++;
+    }
+  }
+  buf[0] = count;
+  return m;
+}
+
+void MessageBoard::unpack(int n, const int *list, const double *buf)
+{
+  // no atom in this swap, no message: buf may hold an older swap's data (brick skips
+  // the exchange of a swap without atoms)
+  if (n == 0) return;
+  const int count = static_cast<int>(buf[0]);
+  for (int c = 0, m = 1; c < count; c++, m += 4) {
+    const long code = static_cast<long>(buf[m]);
+    post(list[code / 4], (int) (code % 4), (tagint) ubuf(buf[m + 1]).i, buf[m + 2], buf[m + 3]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+EventProtocol::EventProtocol(LAMMPS *lmp, const LiquidInput &in, BridgeLinks &l) :
+    Pointers(lmp), max_rounds(0), input(in), links(l), fixb(nullptr), liquid_index(-1),
+    rounds_warned(0)
+{
+}
+
+void EventProtocol::attach(FixCapillaryBridge *store, int index)
+{
+  fixb = store;
+  liquid_index = index;
+}
+
+/* ----------------------------------------------------------------------
+   the reduction of every step: flags only (MPI_MAX), so that no count can
+   overflow an int however many candidates the initial pass has
+------------------------------------------------------------------------- */
+
+EventProtocol::Census EventProtocol::census(int nrupt, int ncand, int missing,
+                                            const std::pair<tagint, tagint> &nonfinite)
+{
+  int mine[4] = {nrupt > 0, ncand > 0, missing != 0, nonfinite.first != 0}, tot[4];
+  MPI_Allreduce(mine, tot, 4, MPI_INT, MPI_MAX, world);
+  fixb->comm_bytes += (double) sizeof(mine);
+  if (tot[3]) {
+    // the lowest atom ID with a non-finite bridge, and its partner (error path only)
+    tagint ids[2] = {nonfinite.first ? nonfinite.first : MAXTAGINT, MAXTAGINT}, all[2];
+    MPI_Allreduce(&ids[0], &all[0], 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    if (ids[0] == all[0]) ids[1] = nonfinite.second;
+    MPI_Allreduce(&ids[1], &all[1], 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    error->all(FLERR, "pair {}: the bridge between atoms {} and {} has a non-finite gap or "
+               "velocity at step {}: the run has gone unstable (time step, stiffness, or a "
+               "non-finite value set by the input)", input.style(), all[0], all[1],
+               update->ntimestep);
+  }
+  return {tot[0] || tot[1], tot[2]};
+}
+
+/* ----------------------------------------------------------------------
+   deliver: the fixed-size reverse comm of the store carries the board from
+   the ghost copies to their owners, through the intermediate ghosts of
+   multi-hop swaps, repeated while a swap had more than it could carry
+------------------------------------------------------------------------- */
+
+void EventProtocol::deliver(bigint *vals, int n)
+{
+  bigint mine[8], all[8];
+  for (;;) {
+    CapillaryCompat::reverse_comm(comm, fixb);
+    mine[0] = board.pending(atom->nlocal);
+    for (int k = 0; k < n; k++) mine[k + 1] = vals[k];
+    MPI_Allreduce(mine, all, n + 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    fixb->comm_bytes += (double) (n + 1) * sizeof(bigint);
+    if (all[0] == 0) break;
+  }
+  for (int k = 0; k < n; k++) vals[k] = all[k + 1];
+}
+
+/* ----------------------------------------------------------------------
+   this step's events (doc/design.md, "Events"):
+     1. ruptures end the records of owned atoms at once; a ghost partner's
+        owner gets a message;
+     2. each candidate becomes an offer to each of its two atoms, directly
+        for an owned atom, by message for a ghost;
+     3. delivery of the messages to the owners;
+     4. each owned atom's ledger: its candidates in partner-ID order;
+     5. rounds (capillary_events.h): each atom declares the candidates it
+        is ready to decide and whether it can pay, the declarations to
+        ghost partners go to their owners, and a candidate both atoms
+        declared is decided on both sides alike, records and links made by
+        each owner for its own atom; the outcome is the sequential rule's
+        (pairs in ID order, formed while both can pay).  A round's
+        reduction also carries the event counters and the errors (a full
+        atom, an offer whose partner is not among the owner's ghosts), so
+        no round waits for an answer that cannot come;
+     6. the ghosts get the new liquid and counts (forward comm of the atoms
+        that changed: 3 doubles each, and 1 per swap).
+   Collectives: a reduction per delivery (1 + rounds + 1), nothing that
+   depends on the number of ranks.
+------------------------------------------------------------------------- */
+
+void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
+                            const std::vector<BridgeCandidates::Candidate> &cand, int initial)
+{
+  double *liq = atom->dvector[liquid_index];
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  board.reset(nall);
+  fixb->clear_changed();
+
+  // an owned atom's record of the bridge to jtag ends: its share becomes free liquid
+  auto end_record = [&](int a, tagint jtag) {
+    const int m = fixb->find_bridge(a, jtag);
+    if (m < 0) return 0;
+    fixb->mark_changed(a);
+    liq[a] += fixb->share[a][m];
+    double v;
+    fixb->remove_bridge(a, jtag, v);
+    return 1;
+  };
+  // 1. ruptures, judged by the owner of the lower ID
+  for (const BridgeLinks::Rupture &r : rupt) {
+    end_record(r.i, tag[r.j]);
+    if (r.j < nlocal) end_record(r.j, tag[r.i]);
+    else board.post(r.j, MessageBoard::RUPTURE, tag[r.i], 0.0, 0.0);
+  }
+  // 2. each candidate goes to the ledgers of its two atoms
+  ledger.clear();
+  for (const BridgeCandidates::Candidate &c : cand) {
+    ledger.push_back(Capillary::ledger_entry(c.i, c.j, tag[c.j], c.si, c.v));
+    if (c.j < nlocal) ledger.push_back(Capillary::ledger_entry(c.j, c.i, tag[c.i], c.sj, c.v));
+    else board.post(c.j, MessageBoard::OFFER, tag[c.i], c.v, c.sj);
+  }
+  // 3. to the owners
+  deliver(nullptr, 0);
+  int touched = 0;
+  bigint counts[4] = {(bigint) rupt.size(), 0, 0, 0};    // ruptured, formed, full, unmapped
+  for (const MessageBoard::Message &msg : board.messages()) {
+    if (msg.atom >= nlocal) continue;    // posted here, or passed on to its owner
+    if (msg.kind == MessageBoard::RUPTURE) {
+      touched |= end_record(msg.atom, msg.partner);
+    } else {
+      const int j = links.closest_partner(msg.atom, msg.partner);
+      if (j < 0) counts[3]++;
+      else ledger.push_back(Capillary::ledger_entry(msg.atom, j, msg.partner, msg.share, msg.v));
+    }
+  }
+  // newton off: the owner of the higher ID has a link of its own to a ghost partner,
+  // which the rupture judged by the lower ID's owner ends: the links are made again
+  // at the next step (this step skips it, its record being gone)
+  if (!force->newton_pair && touched) links.make_again();
+
+  // 4. the ledgers in partner order, one entry per pair; where each atom's starts
+  Capillary::sort_ledgers(ledger);
+  std::vector<int> seg;
+  for (size_t k = 0; k < ledger.size(); k++)
+    if (k == 0 || ledger[k].i != ledger[k - 1].i) seg.push_back((int) k);
+  seg.push_back((int) ledger.size());
+  // the entry of owned atom a for partner jtag, or nullptr
+  auto entry = [&](int a, tagint jtag) -> Entry * {
+    const Entry key = Capillary::ledger_entry(a, 0, jtag, 0.0, 0.0);
+    auto it = std::lower_bound(ledger.begin(), ledger.end(), key);
+    return (it != ledger.end() && it->same(key)) ? &*it : nullptr;
+  };
+
+  // 5. rounds of declarations until no candidate is open anywhere; a step stops after
+  //    MAX_ROUNDS (the initial distribution does not): what is still open is proposed
+  //    again at the next step if the atoms still touch
+  tagint full_tag = 0;
+  int rounds = 0;
+  bigint open = (bigint) ledger.size();
+  bigint tot[5];
+  for (;;) {
+    board.reset(nall);
+    const int capped = !initial && rounds >= MAX_ROUNDS;
+    if (!capped) {
+      for (size_t s = 0; s + 1 < seg.size(); s++) {
+        const int a = ledger[seg[s]].i;
+        Capillary::declare(&ledger[seg[s]], seg[s + 1] - seg[s], liq[a]);
+      }
+      for (const Entry &e : ledger) {
+        if (!e.mine) continue;
+        if (e.j < nlocal) {
+          if (Entry *f = entry(e.j, tag[e.i])) {
+            f->theirs = 1;
+            f->theirs_pays = e.mine_pays;
+          }
+        } else {
+          board.post(e.j, MessageBoard::DECLARE, tag[e.i], e.mine_pays, 0.0);
+        }
+      }
+    }
+    tot[0] = open;
+    for (int k = 0; k < 4; k++) tot[k + 1] = counts[k];
+    deliver(tot, 5);
+    if (tot[3]) {
+      tagint all;
+      MPI_Allreduce(&full_tag, &all, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+      error->all(FLERR, "pair {}: atom {} would have more than {} bridges; raise 'pair_style {} "
+                 "... maxbridge N'", input.style(), all, input.maxbridge, input.style());
+    }
+    if (tot[4])
+      error->all(FLERR, "pair {}: {} candidate bridges have a partner that is not among the "
+                 "wet ghost atoms of its rank at step {}; increase the ghost cutoff "
+                 "(comm_modify cutoff)", input.style(), tot[4], update->ntimestep);
+    if (tot[0] == 0) break;
+    if (capped) {
+      if (!rounds_warned && comm->me == 0)
+        error->warning(FLERR, "pair {}: the new bridges of step {} were not all decided in {} "
+                       "rounds; the rest are proposed again at the next step (reported once)",
+                       input.style(), update->ntimestep, MAX_ROUNDS);
+      rounds_warned = 1;
+      break;
+    }
+    for (const MessageBoard::Message &msg : board.messages()) {
+      if (msg.atom >= nlocal) continue;
+      if (Entry *f = entry(msg.atom, msg.partner)) {
+        f->theirs = 1;
+        f->theirs_pays = msg.v > 0.5;
+      }
+    }
+    open = 0;
+    for (Entry &e : ledger) {
+      const int a = e.i;
+      if (Capillary::decide(e)) {
+        if (!fixb->add_bridge(a, e.partner, e.v, e.share)) {
+          counts[2]++;
+          full_tag = MAX(full_tag, tag[a]);
+        } else {
+          liq[a] -= e.share;
+          fixb->mark_changed(a);
+          if (tag[a] < e.partner) counts[1]++;
+          // e.j: the partner's image the pair was found with (received offers: the
+          // closest, looked up on arrival)
+          links.add(a, e.j, e.v);
+        }
+      }
+      open += e.open;
+    }
+    rounds++;
+  }
+  max_rounds = MAX(max_rounds, rounds);
+  fixb->nruptured += tot[1];
+  fixb->nformed += tot[2];
+
+  // 6. the ghosts see this step's liquid and counts (only the atoms that changed travel)
+  fixb->comm_mode = FixCapillaryBridge::COMM_CHANGED;
+  CapillaryCompat::forward_comm(comm, fixb);
+  fixb->comm_mode = FixCapillaryBridge::COMM_LIQUID;
+  fixb->clear_changed();
+}

@@ -1,0 +1,103 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   Bridge engine, unit "event protocol": this step's ruptures and candidate
+   bridges decided the same way for any number of ranks and any domain
+   decomposition, with neighbour communication only (doc/design.md).
+     post     a rupture or a candidate whose other atom is a ghost becomes a
+              message on that ghost copy (the message board);
+     deliver  the board travels to the owners by the bridge store's
+              fixed-size reverse comm: each swap carries what fits in its
+              capacity, a sparse list of messages, and the comm is repeated
+              while anything is left over.  The same code under comm_style
+              brick and tiled (neither needs a variable-size comm);
+     rounds   each owned atom's ledger (its candidates in partner-ID order)
+              and the payment rule of capillary_events.h, its declarations to
+              ghost partners delivered the same way;
+     commit   records, liquid and counters, and the ghosts' copies of the
+              liquid and bridge counts of the atoms that changed.
+   Owns the message board, the ledgers and the round counters.
+   Calls: the store (records), links (map lookups, new links), the payment
+   rule.  Called by: the facade; the store's pack/unpack_reverse_comm call
+   the board.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_CAPILLARY_PROTOCOL_H
+#define LMP_CAPILLARY_PROTOCOL_H
+
+#include "pointers.h"
+
+#include "capillary_candidates.h"
+#include "capillary_events.h"
+#include "capillary_links.h"
+
+#include <utility>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixCapillaryBridge;
+class LiquidInput;
+
+// messages to the owners of ghost atoms, chained per atom, reset in O(messages)
+class MessageBoard {
+ public:
+  enum { RUPTURE = 1, OFFER = 2, DECLARE = 3 };
+  struct Message {
+    int atom, kind;
+    tagint partner;
+    double v, share;
+  };
+  // doubles per atom of a swap that the store's reverse comm may carry (its
+  // comm_reverse): as many as the force reverse comm of atom_style sphere (3 forces and
+  // 3 torques), so no communication buffer grows for it; a message takes 4
+  static constexpr int SLOT = 6;
+  void reset(int nall);
+  void post(int atom, int kind, tagint partner, double v, double share);
+  const std::vector<Message> &messages() const { return msgs; }
+  // the store's reverse comm: the unsent messages of ghosts first..first+n-1 that fit
+  // in SLOT * n doubles (count, then 4 doubles each); n = 0 packs nothing
+  int pack(int n, int first, double *buf);
+  void unpack(int n, const int *list, const double *buf);
+  bigint pending(int nlocal) const;    // messages on ghosts not yet sent
+
+ private:
+  std::vector<Message> msgs;
+  std::vector<char> sent;
+  std::vector<int> head, link, touched;
+};
+
+class EventProtocol : protected Pointers {
+ public:
+  EventProtocol(LAMMPS *, const LiquidInput &, BridgeLinks &);
+  void attach(FixCapillaryBridge *store, int liquid_index);
+  MessageBoard board;
+
+  // the per-step reduction: are there ruptures or candidates anywhere, partners missing,
+  // non-finite bridges (an ERROR naming the lowest-ID one)?  Collective.
+  struct Census {
+    int events, missing;
+  };
+  Census census(int nrupt, int ncand, int missing, const std::pair<tagint, tagint> &nonfinite);
+  // decides this step's events (initial: the initial distribution, no round limit).
+  // Collective; only on steps with events anywhere.
+  void resolve(const std::vector<BridgeLinks::Rupture> &rupt,
+               const std::vector<BridgeCandidates::Candidate> &cand, int initial);
+  int max_rounds;    // the most rounds a step has needed
+  static constexpr int MAX_ROUNDS = 32;
+
+ private:
+  const LiquidInput &input;
+  BridgeLinks &links;
+  FixCapillaryBridge *fixb;
+  int liquid_index;
+  int rounds_warned;
+  std::vector<Capillary::LedgerEntry<tagint>> ledger;    // this step's, of owned atoms
+  // carries the board to the owners; vals[0..n) are summed over the ranks in the same
+  // reduction that says whether everything arrived
+  void deliver(bigint *vals, int n);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
