@@ -8,7 +8,9 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "force.h"
 #include "math_const.h"
+#include "update.h"
 #include "utils.h"
 
 #include <cmath>
@@ -242,7 +244,9 @@ std::vector<char *> LiquidInput::coeff(int narg, char **arg)
   lq.theta = th_deg * MathConst::MY_PI / 180.0;
   lq.vbridge = vb;
   lq.cdecay = c;
-  lq.eta = visc;
+  // eta is given in pressure x time units; the kernel takes force x time / area, which
+  // differs by force->nktv2p in units real (atm) and metal (bar), and is 1 in si, cgs, lj
+  lq.eta = visc / force->nktv2p;
   lq.delta0 = d0;
   lq.derive();
   for (int i = ilo; i <= ihi; i++)
@@ -258,6 +262,11 @@ std::vector<char *> LiquidInput::coeff(int narg, char **arg)
 void LiquidInput::lookup_liquid(const char *cmd, const std::string &name, const std::string &file,
                                 double &lg, double &leta, double &lth)
 {
+  // the file's numbers are SI (N/m, Pa s): they are not converted
+  if (strcmp(update->unit_style, "si") != 0)
+    error->all(FLERR, "{}: the liquids file holds SI values (N/m, Pa s) and 'units {}' is in "
+               "use: give the surface tension and viscosity explicitly in the deck's units, "
+               "or use units si", cmd, update->unit_style);
   std::string path = utils::get_potential_file_path(file);
   if (path.empty())
     error->all(FLERR, "{}: cannot find liquid file {} (set LAMMPS_POTENTIALS or give "
