@@ -301,7 +301,10 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
           counts[2]++;
           full_tag = MAX(full_tag, tag[a]);
         } else {
+          // an atom that paid all it had (shares summing to its liquid) may be left a
+          // few ulp below zero by the order of the subtractions: that is nothing
           liq[a] -= e.share;
+          if (liq[a] < 0.0) liq[a] = 0.0;
           fixb->mark_changed(a);
           if (tag[a] < e.partner) counts[1]++;
           // e.j: the partner's image the pair was found with (received offers: the

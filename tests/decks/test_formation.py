@@ -168,5 +168,54 @@ print "CAP d ${{nb}} ${{nf}}"
         self.assertEqual(ct.values(out, "d")[0], n_ref)
 
 
+class RoundOff(ct.DeckTest):
+    """An atom whose free liquid is exactly the sum of the four shares it pays (volume
+    4e-11, equal spheres: shares of 2e-11, summed to 8.000000000000001e-11) is left at
+    -6.5e-27 when they are subtracted one by one, which the next run's set-up refused as a
+    negative d_liquid.  It must end at 0, and the balance hold."""
+
+    def test_paying_everything_leaves_zero(self):
+        r = 4e-4
+        share = 4e-11 * r / (r + r)     # as capillary_law.h liquid_share computes it
+        liquid = share + share + share + share
+        self.assertLess(liquid - share - share - share - share, 0.0, "no round-off: vacuous")
+        pos = [(0, 0), (2 * r, 0), (-2 * r, 0), (0, 2 * r), (0, -2 * r)]
+        atoms = "".join(f"create_atoms 1 single {2e-3 + x!r} {2e-3 + y!r} 2e-3 units box\n"
+                        for x, y in pos)
+        deck = ct.header() + f"""
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region b block 0 4e-3 0 4e-3 0 4e-3 units box
+create_box 1 b
+{atoms}set type 1 diameter {2 * r!r} density 2600
+fix liq all property/atom d_liquid ghost yes
+set group all d_liquid 1e-9
+set atom 1 d_liquid {liquid!r}
+pair_style granular/capillary
+pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity &
+   capillary 0.073 0 volume 4e-11
+variable nb equal f_CAPILLARY_BRIDGES[1]
+variable tot equal f_CAPILLARY_BRIDGES[8]
+run 0
+print "CAP a ${{nb}} $(v_tot:%.17g)"
+compute l all property/atom d_liquid
+compute lmin all reduce min c_l
+run 0
+print "CAP b ${{nb}} $(v_tot:%.17g) $(c_lmin:%.17g)"
+write_dump all custom final.dump id d_liquid f_CAPILLARY_BRIDGES modify sort id format float %.17g
+"""
+        out, wd = ct.run(deck)
+        (nb_a, tot_a), (nb_b, tot_b, lmin) = ct.values(out, "a")[0], ct.values(out, "b")[0]
+        _, d = ct.read_dump(os.path.join(wd, "final.dump"))
+        self.assertEqual(d[1][1], 4.0, "the centre has its four bridges")
+        self.assertEqual(d[1][0], 0.0, "the centre paid all it had")
+        self.assertGreaterEqual(lmin, 0.0)
+        self.assertRel(tot_a, 4e-9 + liquid, 1e-15)
+        self.assertRel(tot_b, tot_a, 1e-15)
+
+
 if __name__ == "__main__":
     unittest.main()
