@@ -201,18 +201,16 @@ variable nb equal f_CAPILLARY_BRIDGES[1]
 variable tot equal f_CAPILLARY_BRIDGES[8]
 run 0
 print "CAP a ${{nb}} $(v_tot:%.17g)"
-compute l all property/atom d_liquid
-compute lmin all reduce min c_l
 run 0
-print "CAP b ${{nb}} $(v_tot:%.17g) $(c_lmin:%.17g)"
+print "CAP b ${{nb}} $(v_tot:%.17g)"
 write_dump all custom final.dump id d_liquid f_CAPILLARY_BRIDGES modify sort id format float %.17g
 """
         out, wd = ct.run(deck)
-        (nb_a, tot_a), (nb_b, tot_b, lmin) = ct.values(out, "a")[0], ct.values(out, "b")[0]
+        (nb_a, tot_a), (nb_b, tot_b) = ct.values(out, "a")[0], ct.values(out, "b")[0]
         _, d = ct.read_dump(os.path.join(wd, "final.dump"))
         self.assertEqual(d[1][1], 4.0, "the centre has its four bridges")
         self.assertEqual(d[1][0], 0.0, "the centre paid all it had")
-        self.assertGreaterEqual(lmin, 0.0)
+        self.assertGreaterEqual(min(row[0] for row in d.values()), 0.0)
         self.assertRel(tot_a, 4e-9 + liquid, 1e-15)
         self.assertRel(tot_b, tot_a, 1e-15)
 
