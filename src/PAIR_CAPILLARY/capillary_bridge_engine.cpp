@@ -287,7 +287,8 @@ void BridgeEngine::fill_shares()
   MPI_Allreduce(MPI_IN_PLACE, &missing, 1, MPI_INT, MPI_MAX, world);
   if (missing)
     error->all(FLERR, "pair {}: a bridge of the restart file has no partner among the ghost "
-               "atoms; increase the ghost cutoff (comm_modify cutoff)", style());
+               "atoms; increase the ghost cutoff (comm_modify cutoff) or, with comm_modify "
+               "group, put every wet atom in that group", style());
 }
 
 /* ----------------------------------------------------------------------

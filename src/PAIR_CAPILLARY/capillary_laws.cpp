@@ -121,9 +121,11 @@ double BridgeLaws::closed_form(int model, double gap, int i, int j, double vb, t
   const LiquidCoeff &c = input.lc(ti, tj);
   switch (model) {
     case Capillary::RICHEFEU:    // the links use the cached form of the same law
+    {
+      const double lambda = Capillary::decay_length(vb, radius[i], radius[j], c.cdecay);
       return Capillary::capillary_force(gap, c.kappa,
-                                        Capillary::geometric_radius(radius[i], radius[j]),
-                                        Capillary::decay_length(vb, radius[i], radius[j], c.cdecay));
+                                        Capillary::geometric_radius(radius[i], radius[j]), lambda);
+    }
     case Capillary::WILLETT:
       return Capillary::willett_force(gap, c.kappa,
                                       Capillary::harmonic_radius(radius[i], radius[j]), vb);

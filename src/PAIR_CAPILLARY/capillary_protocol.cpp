@@ -276,7 +276,8 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
     if (tot[4])
       error->all(FLERR, "pair {}: {} candidate bridges have a partner that is not among the "
                  "wet ghost atoms of its rank at step {}; increase the ghost cutoff "
-                 "(comm_modify cutoff)", input.style(), tot[4], update->ntimestep);
+                 "(comm_modify cutoff) or, with comm_modify group, put every wet atom in that "
+                 "group", input.style(), tot[4], update->ntimestep);
     if (tot[0] == 0) break;
     if (capped) {
       if (!rounds_warned && comm->me == 0)

@@ -147,7 +147,8 @@ void BridgeRemoval::end_bridges_of_removed_atoms()
   MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
   if (badall != MAXTAGINT)
     error->all(FLERR, "pair {}: atom {} and a bridge partner are not among each other's ghost "
-               "atoms; increase the ghost cutoff (comm_modify cutoff)", style_name, badall);
+               "atoms; increase the ghost cutoff (comm_modify cutoff) or, with comm_modify "
+               "group, put every wet atom in that group", style_name, badall);
   bigint ended = 0;
   for (int i = 0; i < nlocal; i++)
     for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {

@@ -1,0 +1,44 @@
+"""A candidate bridge whose partner is not among its owner's ghosts (issue 23, defect 3).
+comm_modify group sends only the atoms of one group as ghosts: a wet atom outside it is
+seen by its neighbours' ranks but does not see them.  The initial distribution then waited
+for that atom's declaration for ever (the run hung); now the first round's reduction
+stops it with an ERROR that names both remedies, and following the advice (every wet
+atom in the group) gives the bridges of a deck without comm_modify group."""
+import subprocess
+import unittest
+
+import captest as ct
+import test_cloud as tc
+
+BODY = tc.STATS + 'run 0\nprint "CAP n ${nb} ${nf} $(v_tot:%.17g)"\n'
+
+
+def deck(group):
+    d = tc.cloud(body=BODY)
+    d = d.replace("atom_modify map array\n", "atom_modify map array first grp\n")
+    return d.replace("read_data cloud.data\n",
+                     f"read_data cloud.data\ngroup grp {group}\ncomm_modify group grp\n")
+
+
+class GhostsMissing(ct.DeckTest):
+
+    def test_partner_not_a_ghost_stops_instead_of_hanging(self):
+        try:
+            out, _ = ct.run(deck("id <= 50"), nprocs=2, expect_error=True, timeout=120,
+                            extra_files={"cloud.data": tc.cloud_data()})
+        except subprocess.TimeoutExpired:
+            self.fail("the initial distribution hung")
+        err = [l for l in out.splitlines() if l.startswith("ERROR")][0]
+        self.assertIn("have a partner that is not among the wet ghost atoms", err)
+        self.assertIn("with comm_modify group, put every wet atom in that group", err)
+
+    def test_the_advice_works(self):
+        ref, _ = ct.run(tc.cloud(body=BODY), nprocs=2, extra_files={"cloud.data": tc.cloud_data()})
+        out, _ = ct.run(deck("type 1"), nprocs=2, timeout=120,
+                        extra_files={"cloud.data": tc.cloud_data()})
+        self.assertEqual(ct.values(out, "n"), ct.values(ref, "n"))
+        self.assertGreater(ct.values(ref, "n")[0][0], 50)
+
+
+if __name__ == "__main__":
+    unittest.main()
