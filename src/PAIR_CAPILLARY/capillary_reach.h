@@ -10,6 +10,7 @@
    parent style's.  Geometry the model cannot handle (a reach beyond half a
    periodic length, beyond the box, not finite) stops before LAMMPS builds
    ghosts for it.  In 2D the atoms lie in the x-y plane and z takes no part.
+   Owns the reach and the largest contact cut-off seen in init_one.
    Calls: input (coefficients).  Called by: the facade (init).
 ------------------------------------------------------------------------- */
 

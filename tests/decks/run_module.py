@@ -9,8 +9,9 @@ did not run as passed.  Here:
 - a module in which any test skipped exits SKIP_RC, which tests/CMakeLists.txt gives ctest
   as SKIP_RETURN_CODE: ctest reports the module as skipped, not passed;
 - with CAPILLARY_REQUIRE=1 (set by .ci/run) a skip is a failure unless
-  tests/expected-skips.txt lists it for this LAMMPS version, and a listed skip that did
-  not happen is a failure too (the list must stay true);
+  tests/expected-skips.txt lists it for this LAMMPS version, or CAPILLARY_EXPECT_SKIP (test
+  ids separated by spaces, for a part the caller chose not to build) names it; a listed
+  skip that did not happen is a failure too (the list must stay true);
 - otherwise 0.
 
 Expected failures (unittest.expectedFailure: a known bug, named in a comment at the
@@ -59,8 +60,10 @@ def main(argv):
     require = os.environ.get("CAPILLARY_REQUIRE", "") not in ("", "0")
     if require:
         year = lammps_year()
-        listed = {k: v for k, v in expected_skips().get(year, {}).items()
-                  if k.split(".")[0] == module}
+        listed = dict(expected_skips().get(year, {}))
+        for tid in os.environ.get("CAPILLARY_EXPECT_SKIP", "").split():
+            listed[tid] = "not built in this run (CAPILLARY_EXPECT_SKIP)"
+        listed = {k: v for k, v in listed.items() if k.split(".")[0] == module}
         bad = False
         for tid, reason in sorted(skipped.items()):
             if tid in listed:
