@@ -8,6 +8,7 @@ with newton on, which CommTiled does not have: with history, tiled runs use newt
 and newton on stops at set-up with the pair's ERROR.  Without history (linear_nohistory)
 newton on works under tiled too."""
 import os
+import re
 import unittest
 
 import captest as ct
@@ -119,6 +120,26 @@ class Tiled(ct.DeckTest):
                     for k in ("l", "D", "Mg", "cx", "cy", "cz"):
                         self.assertLessEqual(abs(r1[k] - rn[k]), 1e-9 * max(abs(r1[k]), ta.DMIN),
                                              f"{k}, tiled on {npr} ranks")
+
+
+class HeapExample(ct.DeckTest):
+    """examples/wet-heap/in.heap runs balanced and unbalanced on 2 ranks (shortened), its
+    spheres bridge on contact, and the liquid is what was added."""
+
+    def test_runs_both_ways(self):
+        src = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
+        deck = open(os.path.join(src, "examples", "wet-heap", "in.heap")).read()
+        load = "variable load index 0\n" if ct.NO_PLUGIN else f"variable plugin index {ct.PLUGIN}\n"
+        for b in (1, 0):
+            with self.subTest(balance=b):
+                out, _ = ct.run(load + f"variable balance index {b}\nvariable steps index 6000\n"
+                                + deck, nprocs=2)
+                m = re.search(r"^HEAP balance (\d) atoms (\d+) bridges (\d+) liquid (\S+) "
+                              r"added (\S+)$", out, re.M)
+                self.assertIsNotNone(m, out[-2000:])
+                self.assertGreater(int(m.group(2)), 100)
+                self.assertGreater(int(m.group(3)), 0, "no bridge in the heap")
+                self.assertRel(float(m.group(4)), float(m.group(5)), 1e-9)
 
 
 if __name__ == "__main__":
