@@ -137,6 +137,21 @@ inline void equivalent_ellipsoid(const double g[9], double &long_axis, double &m
   mean_diameter = 2.0 * (semi[0] + semi[1] + semi[2]) / 3.0;
 }
 
+// 2D (the atoms in the x-y plane): a uniform solid ellipse of semi-axes a, b has the
+// gyration tensor diag(a^2, b^2) / 4 in its principal frame.  From the in-plane
+// components gxx, gxy, gyy, the equivalent ellipse's long axis (2 a_max) and mean
+// diameter D = a + b.
+inline void equivalent_ellipse(double gxx, double gxy, double gyy, double &long_axis,
+                               double &mean_diameter)
+{
+  const double mean = 0.5 * (gxx + gyy);
+  const double half = std::sqrt(0.25 * (gxx - gyy) * (gxx - gyy) + gxy * gxy);
+  const double a = std::sqrt(4.0 * std::max(0.0, mean + half));
+  const double b = std::sqrt(4.0 * std::max(0.0, mean - half));
+  long_axis = 2.0 * a;
+  mean_diameter = a + b;
+}
+
 // Elongation M_g = ln(l / D); 0 for a sphere, and 0 for an empty set.
 inline double elongation(double long_axis, double mean_diameter)
 {

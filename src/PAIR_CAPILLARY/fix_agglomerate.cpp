@@ -406,7 +406,11 @@ void FixAgglomerate::analyse(bool at_setup)
     MPI_Allreduce(g, gall, 9, MPI_DOUBLE, MPI_SUM, world);
     bytes += sizeof(g);
     for (double &v : gall) v /= mtot;
-    Capillary::equivalent_ellipsoid(gall, long_axis, mean_diam);
+    // 2D: the spheres lie in the x-y plane, and the agglomerate is an ellipse there
+    if (domain->dimension == 2)
+      Capillary::equivalent_ellipse(gall[0], gall[1], gall[4], long_axis, mean_diam);
+    else
+      Capillary::equivalent_ellipsoid(gall, long_axis, mean_diam);
     for (int d = 0; d < 3; d++) com_prev[d] = com[d];
     have_com = 1;
   }

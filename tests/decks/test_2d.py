@@ -110,5 +110,57 @@ class WetChute2D(ct.DeckTest):
         self.assertRegex(out, r"ERROR.*half the periodic box length 24 in x")
 
 
+class Agglomerate2D(ct.DeckTest):
+    """fix agglomerate in 2D: the agglomerate is an ellipse in the plane, whose long axis
+    and mean diameter come from the in-plane gyration tensor (a uniform ellipse of
+    semi-axes a, b has diag(a^2, b^2)/4): checked against numpy on a patch of 3 x 7
+    touching wet spheres."""
+
+    def test_ellipse_of_a_patch(self):
+        import numpy as np
+        atoms = []
+        for row in range(3):
+            for k in range(7):
+                atoms.append((5.0 + k + 0.5 * (row % 2), 8.0 + row * 0.8660254037844386))
+        lines = ["", "Atoms # sphere", ""] + [f"{n} 1 1.0 1.0 {x!r} {y!r} 0.0"
+                                             for n, (x, y) in enumerate(atoms, 1)]
+        data = "\n".join(["2D patch", "", f"{len(atoms)} atoms", "1 atom types",
+                           "0 20 xlo xhi", "0 20 ylo yhi", "-0.5 0.5 zlo zhi"] + lines) + "\n"
+        deck = ct.header() + """
+dimension 2
+units lj
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+fix liq all property/atom d_liquid ghost yes
+read_data patch.data
+set type 1 d_liquid 0.1
+pair_style granular/capillary
+pair_coeff * * hooke 2000 50 tangential linear_history 1500 1.0 0.5 damping velocity &
+   capillary 0.5 0 volume 0.01
+fix agg all agglomerate 1
+timestep 0.001
+run 0
+print "CAP g $(f_agg[1]) $(f_agg[11]:%.17g) $(f_agg[12]:%.17g) $(f_agg[10]:%.17g)"
+write_dump all custom patch.dump id x y mass radius modify sort id format float %.17g
+"""
+        out, wd = ct.run(deck, extra_files={"patch.data": data})
+        n, l, D, mg = ct.values(out, "g")[0]
+        self.assertEqual(n, len(atoms))
+        _, d = ct.read_dump(os.path.join(wd, "patch.dump"))
+        pos = np.array([[v[0], v[1]] for v in d.values()])
+        m = np.array([v[2] for v in d.values()])
+        r = np.array([v[3] for v in d.values()])
+        c = (m[:, None] * pos).sum(0) / m.sum()
+        dr = pos - c
+        g = (m[:, None, None] * np.einsum("ni,nj->nij", dr, dr)).sum(0) / m.sum()
+        g += np.eye(2) * (m * r * r / 5).sum() / m.sum()
+        semi = np.sqrt(4 * np.linalg.eigvalsh(g))
+        self.assertRel(l, 2 * semi.max(), 1e-9)
+        self.assertRel(D, semi.sum(), 1e-9)
+        self.assertRel(mg, np.log(2 * semi.max() / semi.sum()), 1e-9)
+        self.assertGreater(mg, 0.3, "the patch is elongated")
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -206,6 +206,34 @@ TEST(Ellipsoid, UniformEllipsoidAxesAndElongation)
   EXPECT_EQ(elongation(0.0, 0.0), 0.0);
 }
 
+TEST(Ellipse, UniformEllipseAxesFromPointsAndRotation)
+{
+  // a uniform ellipse of semi-axes 3 and 1, sampled on a fine grid (its gyration tensor
+  // from the points, not from the formula the function inverts), rotated by 0.4 rad
+  const double a = 3.0, b = 1.0, t = 0.4, ct = std::cos(t), st = std::sin(t);
+  double gxx = 0, gxy = 0, gyy = 0;
+  long n = 0;
+  const int N = 1200;
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      const double u = -a + (i + 0.5) * 2 * a / N, v = -b + (j + 0.5) * 2 * b / N;
+      if ((u * u) / (a * a) + (v * v) / (b * b) > 1.0) continue;
+      const double x = ct * u - st * v, y = st * u + ct * v;
+      gxx += x * x;
+      gxy += x * y;
+      gyy += y * y;
+      n++;
+    }
+  double l, D;
+  equivalent_ellipse(gxx / n, gxy / n, gyy / n, l, D);
+  EXPECT_NEAR(l, 2 * a, 1e-3);
+  EXPECT_NEAR(D, a + b, 1e-3);
+  // a disc: l = D
+  equivalent_ellipse(0.25, 0.0, 0.25, l, D);
+  EXPECT_NEAR(l, 2.0, 1e-14);
+  EXPECT_NEAR(D, 2.0, 1e-14);
+}
+
 // Bonds A..J at the start (10).  A, B, C, D break (4 losses); A forms again, breaks
 // again, forms again (2 formations, 1 loss); a new bond X forms and breaks (1 formation,
 // 1 loss).  Losses 6, formations 3, bonds now 10 - 6 + 3 = 7 (A, E..J); initial bonds
