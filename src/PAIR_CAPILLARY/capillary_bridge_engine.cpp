@@ -7,6 +7,7 @@
 
 #include "capillary_law.h"
 #include "fix_capillary_bridge.h"
+#include "fix_capillary_wet.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -31,7 +32,7 @@ BridgeEngine::BridgeEngine(LAMMPS *lmp, Pair *p, const std::string &style) :
     Pointers(lmp), owner(p), input(lmp, style), laws(lmp, input), reach(lmp, input),
     links(lmp, p, input, laws), candidates(lmp, input), protocol(lmp, input, links),
     removal(lmp, style, links), fixb(nullptr), liquid_index(-1), liquid_active(0),
-    need_setup(1), fix_final(0)
+    need_setup(1), fix_final(0), migration_on(0)
 {
   // the bridge store exists from now on, so that thermo_style and dump can name
   // its outputs before the first run; init_style() re-creates it once, which
@@ -107,6 +108,24 @@ void BridgeEngine::init_style(const double *maxrad_dynamic, const double *maxrad
   fixb->liquid_index = liquid_index;
   fixb->board = &protocol.board;
   liquid_active = any && liquid_index >= 0;
+  fixb->enable_tally(liquid_active && input.tally);
+  links.tally = fixb->tally;
+  // film volumes: the largest bridge a pair can form is bounded by the largest film
+  // present now or given to new atoms (fix capillary/wet); the reach is sized for it
+  // and a bridge beyond it stops the run (census), asking for 'max Vmax'
+  if (liquid_active && input.any_film()) {
+    double lmax = 0.0;
+    const double *liq = atom->dvector[liquid_index];
+    for (int i = 0; i < atom->nlocal; i++) lmax = MAX(lmax, liq[i]);
+    MPI_Allreduce(MPI_IN_PLACE, &lmax, 1, MPI_DOUBLE, MPI_MAX, world);
+    for (int k = 0; k < modify->nfix; k++) {
+      auto *wet = dynamic_cast<FixCapillaryWet *>(modify->fix[k]);
+      if (wet) lmax = MAX(lmax, wet->vliquid);
+    }
+    input.set_film_bounds(lmax);
+  }
+  migration_on = input.any_migration();
+  protocol.set_canonical(input.any_film() || migration_on);
   links.attach(fixb, liquid_index);
   candidates.init(maxrad_dynamic, maxrad_frozen, fixb, liquid_index);
   protocol.attach(fixb, liquid_index);
@@ -157,22 +176,42 @@ void BridgeEngine::compute(NeighList *list, int **touch)
     // fix adapt: radii may leave a young-laplace table at any step
     if (links.recompute_constants && laws.any_table_law()) laws.update_tables();
   }
+  links.tally_clear();
   // nothing wet or bridged anywhere: no event can happen before the next re-neighbouring
   // (atoms inserted wet by fix pour/deposit arrive with one), so a deck whose liquid is
   // still to come costs one reduction per re-neighbouring
-  if (!links.any_wet) return;
+  if (!links.any_wet) {
+    links.tally_work(update->setupflag);
+    return;
+  }
   links.pass();
   if (input.formation) candidates.on_contact(list, touch);
   else candidates.clear();
   const std::vector<BridgeLinks::Rupture> &rupt = links.ruptures();
-  const EventProtocol::Census c = protocol.census((int) rupt.size(),
-                                                  (int) candidates.list().size(),
-                                                  links.missing_partner, links.nonfinite);
+  const EventProtocol::Census c =
+      protocol.census(rupture_flag(rupt), (int) !candidates.list().empty(),
+                      links.missing_partner, links.nonfinite, candidates.oversize);
   if (c.missing) removal.end_bridges_of_removed_atoms();
   links.missing_partner = 0;
-  if (c.events) protocol.resolve(rupt, candidates.list(), 0);
+  if (c.events) protocol.resolve(rupt, candidates.list(), 0, c.migrate);
   links.finish();
+  links.tally_work(update->setupflag);
   fixb->invalidate_output();
+}
+
+/* ----------------------------------------------------------------------
+   the census flag of this rank's ruptures: 0 none, 1 some, 2 some of a
+   'migration bridges' pair (the event protocol then runs its migration step)
+------------------------------------------------------------------------- */
+
+int BridgeEngine::rupture_flag(const std::vector<BridgeLinks::Rupture> &rupt) const
+{
+  if (rupt.empty()) return 0;
+  if (!migration_on) return 1;
+  const int *type = atom->type;
+  for (const BridgeLinks::Rupture &r : rupt)
+    if (input.lc(type[r.i], type[r.j]).migration == Capillary::MIGRATE_BRIDGES) return 2;
+  return 1;
 }
 
 /* ----------------------------------------------------------------------
@@ -241,7 +280,8 @@ void BridgeEngine::setup_liquid()
     const bigint before = fixb->nformed;
     candidates.initial();
     const EventProtocol::Census c =
-        protocol.census(0, (int) candidates.list().size(), links.missing_partner, {0, 0});
+        protocol.census(0, (int) !candidates.list().empty(), links.missing_partner, {0, 0},
+                        candidates.oversize);
     if (c.missing) removal.end_bridges_of_removed_atoms();
     links.missing_partner = 0;
     protocol.max_rounds = 0;

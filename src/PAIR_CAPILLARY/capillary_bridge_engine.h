@@ -121,6 +121,11 @@ class BridgeEngine : protected Pointers {
   {
     return links.bridge_state(i, m, gap, fc, fl);
   }
+  // the same, and the bridge's viscous dissipation rate f_vis v_n (>= 0)
+  int bridge_state(int i, int m, double &gap, double &fc, double &fl, double &diss) const
+  {
+    return links.bridge_state(i, m, gap, fc, fl, diss);
+  }
   // drainage: the owned atoms i with drain[i] != 0 lose their bridges and free liquid
   // for good, and their partners the records of those bridges; returns the drained
   // volume (all ranks).  Collective.
@@ -139,6 +144,8 @@ class BridgeEngine : protected Pointers {
 
   FixCapillaryBridge *fixb;
   int liquid_index, liquid_active, need_setup, fix_final;
+  int migration_on;    // some wet type pair has 'migration bridges'
+  int rupture_flag(const std::vector<BridgeLinks::Rupture> &) const;
   void setup_liquid();
   void rebuild();    // collective: links (map, ghosts' liquid) and the laws' ranges
   void fill_shares();

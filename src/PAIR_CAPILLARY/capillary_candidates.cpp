@@ -7,6 +7,7 @@
 
 #include "capillary_input.h"
 #include "capillary_law.h"
+#include "capillary_liquid_rules.h"
 #include "fix_capillary_bridge.h"
 
 #include "atom.h"
@@ -20,7 +21,8 @@ using Capillary::LiquidCoeff;
 /* ---------------------------------------------------------------------- */
 
 BridgeCandidates::BridgeCandidates(LAMMPS *lmp, const LiquidInput &in) :
-    Pointers(lmp), rmax_all(0.0), input(in), fixb(nullptr), liquid_index(-1)
+    Pointers(lmp), rmax_all(0.0), oversize({0, 0, 0.0, 0.0, 0, 0}), input(in), fixb(nullptr),
+    liquid_index(-1)
 {
 }
 
@@ -43,9 +45,35 @@ void BridgeCandidates::init(const double *maxrad_dynamic, const double *maxrad_f
     for (int j = i; j <= ntypes; j++) {
       const LiquidCoeff &c = input.lc(i, j);
       if (!c.cap) continue;
-      vmin_type[i] = MIN(vmin_type[i], c.vbridge);
-      vmin_type[j] = MIN(vmin_type[j], c.vbridge);
+      // a film bridge is a fraction of what the atom has: any wet atom can pay it
+      const double v = (c.vrule == Capillary::VOLUME_FILM) ? 0.0 : c.vbridge;
+      vmin_type[i] = MIN(vmin_type[i], v);
+      vmin_type[j] = MIN(vmin_type[j], v);
     }
+}
+
+/* ----------------------------------------------------------------------
+   the volume of a new bridge between i and j and what each pays
+   (capillary_liquid_rules.h): V_b of the pair, or the fraction of the two
+   films of now, i.e. of the start of the step (this step's ruptures and
+   formations are decided later), so that the shares of every candidate are
+   fixed when the payment rule starts.  A film bridge larger than the bound
+   the ghost cut-off was sized for is recorded for the census's ERROR.
+------------------------------------------------------------------------- */
+
+Capillary::BridgeShares BridgeCandidates::shares(const LiquidCoeff &lq, int i, int j)
+{
+  if (lq.vrule != Capillary::VOLUME_FILM)
+    return Capillary::fixed_shares(lq.vbridge, atom->radius[i], atom->radius[j]);
+  const double *liq = atom->dvector[liquid_index];
+  const Capillary::BridgeShares s = Capillary::film_shares(lq.film, lq.vmax, liq[i], liq[j]);
+  if (!(lq.vmax > 0.0) && s.v > lq.vreach * (1.0 + 1e-12)) {
+    const tagint lo = MIN(atom->tag[i], atom->tag[j]);
+    if (oversize.lo == 0 || lo < oversize.lo)
+      oversize = {lo, MAX(atom->tag[i], atom->tag[j]), s.v, lq.vreach, atom->type[i],
+                  atom->type[j]};
+  }
+  return s;
 }
 
 /* ----------------------------------------------------------------------
@@ -69,7 +97,12 @@ void BridgeCandidates::initial()
   const int ntypes = input.ntypes();
   for (int ti = 1; ti <= ntypes; ti++)
     for (int tj = ti; tj <= ntypes; tj++)
-      if (input.lc(ti, tj).cap) reach = MAX(reach, 2.0 * rmax_all + input.lc(ti, tj).drupt);
+      if (input.lc(ti, tj).cap) {
+        const LiquidCoeff &c = input.lc(ti, tj);
+        // a film bridge's d_rupt follows its volume, at most that of the bound
+        const double d = (c.vrule == Capillary::VOLUME_FILM) ? c.dreach : c.drupt;
+        reach = MAX(reach, 2.0 * rmax_all + d);
+      }
   std::vector<int> wet;
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (int j = 0; j < nall; j++)
@@ -81,6 +114,7 @@ void BridgeCandidates::initial()
       }
     }
   cand.clear();
+  oversize.lo = 0;
   if (!wet.empty() && reach > 0.0) {
     // cells at least one reach wide, and no more cells than a few per wet atom
     double cell = reach;
@@ -123,6 +157,14 @@ void BridgeCandidates::initial()
               const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1],
                            dz = x[i][2] - x[j][2];
               const double gap = sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
+              if (lq.vrule == Capillary::VOLUME_FILM) {
+                if (gap > lq.dreach) continue;
+                const Capillary::BridgeShares s = shares(lq, i, j);
+                if (gap > Capillary::rupture_distance(s.v, lq.theta)) continue;
+                if (fixb->find_bridge(i, tag[j]) >= 0) continue;
+                cand.push_back({i, j, s.v, s.si, s.sj});
+                continue;
+              }
               if (gap > lq.drupt) continue;
               if (fixb->find_bridge(i, tag[j]) >= 0) continue;
               const double v = lq.vbridge;
@@ -147,6 +189,7 @@ void BridgeCandidates::on_contact(NeighList *list, int **touch)
   const int *type = atom->type;
   const tagint *tag = atom->tag;
   cand.clear();
+  oversize.lo = 0;
   const int inum = list->inum;
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
@@ -170,6 +213,11 @@ void BridgeCandidates::on_contact(NeighList *list, int **touch)
       const double radsum = radius[i] + radius[j];
       if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
       if (fixb->find_bridge(i, tag[j]) >= 0) continue;
+      if (lq.vrule == Capillary::VOLUME_FILM) {
+        const Capillary::BridgeShares s = shares(lq, i, j);
+        cand.push_back({i, j, s.v, s.si, s.sj});
+        continue;
+      }
       const double v = lq.vbridge;
       const double si = Capillary::liquid_share(v, radius[i], radius[j]);
       const double sj = Capillary::liquid_share(v, radius[j], radius[i]);

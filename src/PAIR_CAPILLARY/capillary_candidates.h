@@ -20,6 +20,9 @@
 
 #include "pointers.h"
 
+#include "capillary_coeffs.h"
+#include "capillary_liquid_rules.h"
+
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -43,8 +46,21 @@ class BridgeCandidates : protected Pointers {
   // touch: the parent's contact flags of list (FixNeighHistory::firstflag), or nullptr
   void on_contact(NeighList *list, int **touch);
   void initial();
-  void clear() { cand.clear(); }
+  void clear()
+  {
+    cand.clear();
+    oversize.lo = 0;
+  }
   const std::vector<Candidate> &list() const { return cand; }
+
+  // the lowest-ID film bridge of this step larger than its type pair's bound (lo = 0:
+  // none): the census stops the run on it
+  struct Oversize {
+    tagint lo, hi;
+    double v, bound;
+    int ti, tj;
+  };
+  Oversize oversize;
 
  private:
   const LiquidInput &input;
@@ -52,6 +68,7 @@ class BridgeCandidates : protected Pointers {
   int liquid_index;
   std::vector<double> vmin_type;    // smallest new-bridge volume of any wet pair of a type
   std::vector<Candidate> cand;
+  Capillary::BridgeShares shares(const Capillary::LiquidCoeff &, int i, int j);
 };
 
 }    // namespace LAMMPS_NS

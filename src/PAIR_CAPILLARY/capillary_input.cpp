@@ -29,7 +29,7 @@ bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 
 LiquidInput::LiquidInput(LAMMPS *lmp, const std::string &style) :
     Pointers(lmp), maxbridge(DEFAULT_MAXBRIDGE), formation(1), initial_mode(INITIAL_ONCE),
-    style_name(style), nt(0)
+    tally(0), style_name(style), nt(0)
 {
 }
 
@@ -49,12 +49,13 @@ double LiquidInput::strict_number(const char *s, const char *cmd, const char *wh
 
 /* ----------------------------------------------------------------------
    pair_style ... [maxbridge N] [formation contact|none] [initial yes|no]
+   [tally yes|no]
 ------------------------------------------------------------------------- */
 
 int LiquidInput::settings_keyword(int narg, char **arg, int &iarg)
 {
   const std::string kw = arg[iarg];
-  if (kw != "maxbridge" && kw != "formation" && kw != "initial") return 0;
+  if (kw != "maxbridge" && kw != "formation" && kw != "initial" && kw != "tally") return 0;
   if (iarg + 2 > narg)
     error->all(FLERR, "Illegal pair_style {} command: {} needs a value", style_name, kw);
   const std::string val = arg[iarg + 1];
@@ -68,6 +69,12 @@ int LiquidInput::settings_keyword(int narg, char **arg, int &iarg)
     else if (val == "none") formation = 0;
     else
       error->all(FLERR, "Illegal pair_style {} command: formation {} is not 'contact' or 'none'",
+                 style_name, val);
+  } else if (kw == "tally") {
+    if (val == "yes") tally = 1;
+    else if (val == "no") tally = 0;
+    else
+      error->all(FLERR, "Illegal pair_style {} command: tally {} is not 'yes' or 'no'",
                  style_name, val);
   } else {
     // given again between runs, 'initial yes' asks for a distribution at the next run
@@ -83,28 +90,30 @@ int LiquidInput::settings_keyword(int narg, char **arg, int &iarg)
 
 /* ----------------------------------------------------------------------
    restart: the engine's pair_style settings.  Files before the formation
-   and initial keywords hold maxbridge alone (> 0); this layout starts with
-   -1, then maxbridge, formation, initial mode.
+   and initial keywords hold maxbridge alone (> 0); then came -1, maxbridge,
+   formation, initial mode; this layout starts with -2 and adds tally.
 ------------------------------------------------------------------------- */
 
 void LiquidInput::write_settings(FILE *fp)
 {
-  const int list[4] = {-1, maxbridge, formation, initial_mode};
-  fwrite(list, sizeof(int), 4, fp);
+  const int list[5] = {-2, maxbridge, formation, initial_mode, tally};
+  fwrite(list, sizeof(int), 5, fp);
 }
 
 void LiquidInput::read_settings(FILE *fp)
 {
-  int list[4] = {0, DEFAULT_MAXBRIDGE, 1, INITIAL_ONCE};
+  int list[5] = {0, DEFAULT_MAXBRIDGE, 1, INITIAL_ONCE, 0};
   if (comm->me == 0) {
     utils::sfread(FLERR, &list[0], sizeof(int), 1, fp, nullptr, error);
-    if (list[0] < 0) utils::sfread(FLERR, &list[1], sizeof(int), 3, fp, nullptr, error);
+    if (list[0] < 0) utils::sfread(FLERR, &list[1], sizeof(int), list[0] == -1 ? 3 : 4, fp,
+                                   nullptr, error);
     else list[1] = list[0];
   }
-  MPI_Bcast(list, 4, MPI_INT, 0, world);
+  MPI_Bcast(list, 5, MPI_INT, 0, world);
   maxbridge = list[1];
   formation = list[2];
   initial_mode = list[3];
+  tally = list[4];
 }
 
 /* ----------------------------------------------------------------------
@@ -112,7 +121,8 @@ void LiquidInput::read_settings(FILE *fp)
    style) and the liquid keywords (parsed here)
 
    capillary gamma_s theta_deg | capillary liquid NAME [file F]
-   model NAME   volume V_b   decay c
+   model NAME   volume V_b [max Vmax] | volume film F [max Vmax]   decay c
+   migration radii | migration bridges C
    lubrication eta delta0 | lubrication liquid NAME delta0 [file F]
 ------------------------------------------------------------------------- */
 
@@ -131,6 +141,8 @@ std::vector<char *> LiquidInput::coeff(int narg, char **arg)
 
   int has_cap = 0, has_lub = 0, has_vol = 0, has_model = 0, model = Capillary::RICHEFEU;
   double g = 0.0, th_deg = 0.0, vb = 0.0, c = 0.9, visc = 0.0, d0 = 0.0;
+  int vrule = Capillary::VOLUME_FIXED, migration = Capillary::MIGRATE_RADII, has_mig = 0;
+  double film = 0.0, vmax = 0.0, cdist = 0.0;
 
   auto need = [&](int iarg, int n, const char *kw) {
     if (iarg + n > narg) error->all(FLERR, "{}: keyword {} needs {} value(s)", cmd, kw, n - 1);
@@ -181,12 +193,55 @@ std::vector<char *> LiquidInput::coeff(int narg, char **arg)
       has_model = 1;
       iarg += 2;
     } else if (kw == "volume") {
+      // volume V_b [max Vmax] | volume film F [max Vmax]
       need(iarg, 2, "volume");
-      vb = num(arg[iarg + 1], "bridge volume");
-      if (!std::isfinite(vb) || vb <= 0.0)
-        error->all(FLERR, "{}: bridge volume {} must be finite and > 0", cmd, arg[iarg + 1]);
+      if (strcmp(arg[iarg + 1], "film") == 0) {
+        need(iarg, 3, "volume film");
+        vrule = Capillary::VOLUME_FILM;
+        film = num(arg[iarg + 2], "film fraction");
+        if (!(film > 0.0) || film > 1.0)
+          error->all(FLERR, "{}: volume film {}: the fraction of the films must be in (0, 1]",
+                     cmd, arg[iarg + 2]);
+        iarg += 3;
+      } else {
+        vrule = Capillary::VOLUME_FIXED;
+        vb = num(arg[iarg + 1], "bridge volume");
+        if (!std::isfinite(vb) || vb <= 0.0)
+          error->all(FLERR, "{}: bridge volume {} must be finite and > 0", cmd, arg[iarg + 1]);
+        iarg += 2;
+      }
+      vmax = 0.0;
+      if (iarg < narg && strcmp(arg[iarg], "max") == 0) {
+        need(iarg, 2, "max");
+        vmax = num(arg[iarg + 1], "largest bridge volume");
+        if (!(vmax > 0.0))
+          error->all(FLERR, "{}: max {}: the largest bridge volume must be > 0", cmd,
+                     arg[iarg + 1]);
+        if (vrule == Capillary::VOLUME_FIXED && vmax < vb)
+          error->all(FLERR, "{}: max {} is below the bridge volume {}: a bridge may not hold "
+                     "less than it forms with", cmd, arg[iarg + 1], vb);
+        iarg += 2;
+      }
       has_vol = 1;
-      iarg += 2;
+    } else if (kw == "migration") {
+      // migration radii | migration bridges C
+      need(iarg, 2, "migration");
+      const std::string rule = arg[iarg + 1];
+      if (rule == "radii") {
+        migration = Capillary::MIGRATE_RADII;
+        iarg += 2;
+      } else if (rule == "bridges") {
+        need(iarg, 3, "migration bridges");
+        migration = Capillary::MIGRATE_BRIDGES;
+        cdist = num(arg[iarg + 2], "distribution coefficient");
+        if (!(cdist >= 0.0) || cdist > 1.0)
+          error->all(FLERR, "{}: migration bridges {}: the distribution coefficient must be in "
+                     "[0, 1]", cmd, arg[iarg + 2]);
+        iarg += 3;
+      } else {
+        error->all(FLERR, "{}: migration {} is not 'radii' or 'bridges C'", cmd, rule);
+      }
+      has_mig = 1;
     } else if (kw == "decay") {
       need(iarg, 2, "decay");
       c = num(arg[iarg + 1], "decay prefactor");
@@ -226,11 +281,21 @@ std::vector<char *> LiquidInput::coeff(int narg, char **arg)
   if (has_lub && !has_cap)
     error->all(FLERR, "{}: lubrication acts only through bridges: add 'capillary ...'", cmd);
   if ((has_cap || has_lub) && !has_vol)
-    error->all(FLERR, "{}: capillary/lubrication need the bridge volume: add 'volume V_b'", cmd);
+    error->all(FLERR, "{}: capillary/lubrication need the bridge volume: add 'volume V_b' or "
+               "'volume film F'", cmd);
   if (has_model && !has_cap)
     error->all(FLERR, "{}: 'model' given without 'capillary gamma_s theta'", cmd);
   if (has_vol && !has_cap)
     error->all(FLERR, "{}: 'volume' given without 'capillary gamma_s theta'", cmd);
+  if (has_mig && !has_cap)
+    error->all(FLERR, "{}: 'migration' given without 'capillary gamma_s theta'", cmd);
+  if (migration == Capillary::MIGRATE_BRIDGES && !(vmax > 0.0))
+    error->all(FLERR, "{}: migration bridges needs the largest bridge volume, which caps what "
+               "a bridge receives: add 'max Vmax' after 'volume ...'", cmd);
+  if (model == Capillary::YOUNG_LAPLACE &&
+      (vrule == Capillary::VOLUME_FILM || migration == Capillary::MIGRATE_BRIDGES || vmax > 0.0))
+    error->all(FLERR, "{}: model young-laplace tabulates one bridge volume per type pair: it "
+               "needs 'volume V_b' without 'max', and 'migration radii'", cmd);
 
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
@@ -243,6 +308,11 @@ std::vector<char *> LiquidInput::coeff(int narg, char **arg)
   lq.gamma_s = g;
   lq.theta = th_deg * MathConst::MY_PI / 180.0;
   lq.vbridge = vb;
+  lq.vrule = vrule;
+  lq.film = film;
+  lq.vmax = vmax;
+  lq.migration = migration;
+  lq.cdist = cdist;
   lq.cdecay = c;
   // eta is given in pressure x time units; the kernel takes force x time / area, which
   // differs by force->nktv2p in units real (atm) and metal (bar), and is 1 in si, cgs, lj
@@ -386,3 +456,22 @@ int LiquidInput::has_capillary() const
   return 0;
 }
 
+
+int LiquidInput::any_film() const
+{
+  for (const LiquidCoeff &c : coeffs)
+    if (c.cap && c.vrule == Capillary::VOLUME_FILM) return 1;
+  return 0;
+}
+
+int LiquidInput::any_migration() const
+{
+  for (const LiquidCoeff &c : coeffs)
+    if (c.cap && c.migration == Capillary::MIGRATE_BRIDGES) return 1;
+  return 0;
+}
+
+void LiquidInput::set_film_bounds(double lmax)
+{
+  for (LiquidCoeff &c : coeffs) c.set_film_bound(lmax);
+}

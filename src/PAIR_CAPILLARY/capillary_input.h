@@ -30,7 +30,7 @@ class LiquidInput : protected Pointers {
 
   const std::string &style() const { return style_name; }
 
-  // ---- pair_style: maxbridge N, formation contact|none, initial yes|no ----
+  // ---- pair_style: maxbridge N, formation contact|none, initial yes|no, tally yes|no ----
   // consumes the keyword at arg[iarg] and returns 1, else returns 0; a keyword not given
   // keeps its value when pair_style is given again
   int settings_keyword(int narg, char **arg, int &iarg);
@@ -42,6 +42,13 @@ class LiquidInput : protected Pointers {
   // at the set-up of the next run even if made before ('initial yes' given again); never
   enum { INITIAL_ONCE = 0, INITIAL_NEXT = 1, INITIAL_NEVER = 2 };
   int initial_mode;
+  int tally;    // 1: the work of the capillary and lubrication forces is tallied
+
+  // which of the liquid rules some wet type pair uses (capillary_liquid_rules.h)
+  int any_film() const;
+  int any_migration() const;
+  // VOLUME_FILM pairs without a cap: the bound of their volume from the largest film
+  void set_film_bounds(double lmax);
 
   // ---- pair_coeff ----
   // parses and stores the liquid keywords; returns the other words (the two type

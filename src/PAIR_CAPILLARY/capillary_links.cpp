@@ -24,7 +24,7 @@ using namespace LAMMPS_NS;
 /* ---------------------------------------------------------------------- */
 
 BridgeLinks::BridgeLinks(LAMMPS *lmp, Pair *p, const LiquidInput &in, const BridgeLaws &lw) :
-    Pointers(lmp), recompute_constants(0), any_wet(0), missing_partner(0), nonfinite({0, 0}),
+    Pointers(lmp), recompute_constants(0), tally(0), any_wet(0), missing_partner(0), nonfinite({0, 0}),
     owner(p), input(in), laws(lw), fixb(nullptr), liquid_index(-1), map_stamp(-1), dirty(1),
     links_dt(-1.0), nold(0)
 {
@@ -181,6 +181,72 @@ void BridgeLinks::tally_virial(const Link &l, double dx, double dy, double dz, d
 }
 
 /* ----------------------------------------------------------------------
+   energy tallies (pair_style ... tally yes): this step's capillary and
+   lubrication forces on each atom, kept apart from the total force (6
+   doubles per local and ghost atom: capillary xyz, lubrication xyz)
+------------------------------------------------------------------------- */
+
+void BridgeLinks::tally_force(double **ft, const Link &l, double cr, double lr, double dx,
+                              double dy, double dz)
+{
+  const double c[3] = {cr * dx, cr * dy, cr * dz}, u[3] = {lr * dx, lr * dy, lr * dz};
+  for (int k = 0; k < 3; k++) {
+    ft[l.i][k] += c[k];
+    ft[l.i][k + 3] += u[k];
+  }
+  if (l.both)
+    for (int k = 0; k < 3; k++) {
+      ft[l.j][k] -= c[k];
+      ft[l.j][k + 3] -= u[k];
+    }
+}
+
+void BridgeLinks::tally_clear()
+{
+  if (!tally) return;
+  double **ft = fixb->ftally;
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < 6; k++) ft[i][k] = 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   the work of this step: velocity Verlet moves atom i by dt v_i (v the
+   half-step velocity during the force call), and the work of a force over
+   that move is the trapezoid 1/2 (F_prev + F_now) . dt v_i: the discrete
+   work-energy identity of velocity Verlet, so that the kinetic energy
+   changes by exactly the sum of all such terms plus (dt^2 / 8m) (|F_end|^2 -
+   |F_start|^2) of the total force.  The forces on ghost copies go home
+   first (newton on: one reverse comm of 6 doubles per ghost).  At a run's
+   set-up the forces are only remembered.
+------------------------------------------------------------------------- */
+
+void BridgeLinks::tally_work(int setup)
+{
+  if (!tally) return;
+  if (force->newton_pair) {
+    fixb->comm_rmode = FixCapillaryBridge::REVERSE_TALLY;
+    CapillaryCompat::reverse_comm(comm, fixb);
+    fixb->comm_rmode = FixCapillaryBridge::REVERSE_BOARD;
+  }
+  double **ft = fixb->ftally, **fp = fixb->fprev, **v = atom->v;
+  const double dt = update->dt;
+  double wc = 0.0, wl = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    for (int k = 0; k < 3; k++) {
+      const double d = dt * v[i][k];
+      wc += 0.5 * (fp[i][k] + ft[i][k]) * d;
+      wl += 0.5 * (fp[i][k + 3] + ft[i][k + 3]) * d;
+    }
+    for (int k = 0; k < 6; k++) fp[i][k] = ft[i][k];
+  }
+  if (!setup) {
+    fixb->wcap_local += wc;
+    fixb->wlub_local += wl;
+  }
+}
+
+/* ----------------------------------------------------------------------
    the pass over the links: each bridge once.  Ruptures (gap > d_rupt,
    judged by the owner of the lower ID) and non-finite positions or
    velocities are found; every other bridge gets its force at once, except
@@ -191,7 +257,15 @@ void BridgeLinks::tally_virial(const Link &l, double dx, double dy, double dz, d
 
 void BridgeLinks::pass()
 {
+  // the tallies are a second instance of the same loop: off, the loop is the one it was
+  if (tally) pass_links<true>();
+  else pass_links<false>();
+}
+
+template <bool TALLY> void BridgeLinks::pass_links()
+{
   double **x = atom->x, **v = atom->v, **f = atom->f;
+  double **ft = TALLY ? fixb->ftally : nullptr;
   const int vflag = owner->vflag_either;
   const tagint *tag = atom->tag;
   rupt.clear();
@@ -247,6 +321,7 @@ void BridgeLinks::pass()
     const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
     push_force(f, i, j, l.both, fx, fy, fz);
     if (vflag) tally_virial(l, dx, dy, dz, fx, fy, fz);
+    if (TALLY) tally_force(ft, l, -fc * rinv, fl * rinv, dx, dy, dz);
   }
 }
 
@@ -267,7 +342,7 @@ double BridgeLinks::capillary_magnitude(const Link &l, double gap) const
 ------------------------------------------------------------------------- */
 
 void BridgeLinks::link_terms(const Link &l, double dx, double dy, double dz, double r,
-                              double &fc, double &fl) const
+                              double &fc, double &fl, double *vnout) const
 {
   double **v = atom->v;
   const int *nb = fixb->nbridge;
@@ -279,6 +354,7 @@ void BridgeLinks::link_terms(const Link &l, double dx, double dy, double dz, dou
     const double vn = -((v[i][0] - v[j][0]) * dx + (v[i][1] - v[j][1]) * dy +
                         (v[i][2] - v[j][2]) * dz) * (1.0 / r);
     fl = Capillary::lubrication_cached(gap, vn, nb[i] > nb[j] ? nb[i] : nb[j], l.b);
+    if (vnout) *vnout = vn;
   }
 }
 
@@ -294,6 +370,7 @@ void BridgeLinks::apply_link(const Link &l)
   const double fx = fpair * dx, fy = fpair * dy, fz = fpair * dz;
   push_force(atom->f, i, j, l.both, fx, fy, fz);
   if (owner->vflag_either) tally_virial(l, dx, dy, dz, fx, fy, fz);
+  if (tally) tally_force(fixb->ftally, l, -fc * (1.0 / r), fl * (1.0 / r), dx, dy, dz);
 }
 
 /* ----------------------------------------------------------------------
@@ -324,14 +401,24 @@ void BridgeLinks::single(int i, int j, double rsq, double &fforce, double *out) 
 
 int BridgeLinks::bridge_state(int i, int m, double &gap, double &fc, double &fl) const
 {
+  double diss;
+  return bridge_state(i, m, gap, fc, fl, diss);
+}
+
+// diss: the power the lubrication force takes from the pair, f_vis v_n = c_eff v_n^2
+int BridgeLinks::bridge_state(int i, int m, double &gap, double &fc, double &fl,
+                              double &diss) const
+{
   const int j = closest_partner(i, fixb->partner[i][m]);
-  gap = fc = fl = 0.0;
+  gap = fc = fl = diss = 0.0;
   if (j < 0) return -1;
   double **x = atom->x;
   const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
   const double r = sqrt(dx * dx + dy * dy + dz * dz);
   const Link l = make_link(i, j, fixb->volume[i][m]);
-  link_terms(l, dx, dy, dz, r, fc, fl);
+  double vn = 0.0;
+  link_terms(l, dx, dy, dz, r, fc, fl, &vn);
+  diss = fl * vn;
   gap = r - l.b.radsum;
   return j;
 }

@@ -42,6 +42,7 @@ class BridgeLinks : protected Pointers {
   void invalidate() { map_stamp = -1; }    // the map is made again before the next use
   void make_again() { dirty = 1; }         // the links are made again at the next step
   int recompute_constants;                 // fix adapt: radii may change every step
+  int tally;                               // the energy tallies are on (pair_style tally yes)
 
   // ---- between re-neighbourings ----
   // collective: after a re-neighbouring the ghosts' free liquid and bridge counts, the
@@ -65,10 +66,16 @@ class BridgeLinks : protected Pointers {
   // evaluates it; its force is applied by finish()
   void add(int i, int j, double vb);
   void finish();
+  // energy tallies: this step's bridge forces on each atom (cleared before the pass),
+  // and the work they did (after finish; collective with newton on)
+  void tally_clear();
+  void tally_work(int setup);
 
   // ---- outputs ----
   void single(int i, int j, double rsq, double &fforce, double *out) const;
   int bridge_state(int i, int m, double &gap, double &fc, double &fl) const;
+  // the same, and the viscous dissipation rate fl v_n (>= 0)
+  int bridge_state(int i, int m, double &gap, double &fc, double &fl, double &diss) const;
   double memory_usage() const;
 
  private:
@@ -105,8 +112,11 @@ class BridgeLinks : protected Pointers {
   // capillary and lubrication magnitudes of a link at separation (dx, dy, dz), r, with
   // the bridge counts of now (deferred and new links, single(), the bridge compute)
   void link_terms(const Link &l, double dx, double dy, double dz, double r, double &fc,
-                  double &fl) const;
+                  double &fl, double *vn = nullptr) const;
   void apply_link(const Link &l);
+  template <bool TALLY> void pass_links();
+  static void tally_force(double **ft, const Link &l, double cr, double lr, double dx,
+                          double dy, double dz);
   void tally_virial(const Link &l, double dx, double dy, double dz, double fx, double fy,
                     double fz);
 };

@@ -7,6 +7,7 @@
 
 #include "capillary_input.h"
 #include "capillary_lammps_compat.h"
+#include "capillary_liquid_rules.h"
 #include "fix_capillary_bridge.h"
 
 #include "atom.h"
@@ -53,7 +54,7 @@ bigint MessageBoard::pending(int nlocal) const
   return n;
 }
 
-// per swap: the number of messages, then per message (offset in the swap * 4 + kind,
+// per swap: the number of messages, then per message (offset in the swap * 8 + kind,
 // partner, volume, share); what does not fit in SLOT doubles per atom of the swap stays
 // for the next comm
 int MessageBoard::pack(int n, int first, double *buf)
@@ -67,7 +68,7 @@ int MessageBoard::pack(int n, int first, double *buf)
       if (sent[k]) continue;
       if (m + 4 > cap) break;
       const Message &msg = msgs[k];
-      buf[m++] = 4.0 * (a - first) + msg.kind;
+      buf[m++] = (double) KINDS * (a - first) + msg.kind;
       buf[m++] = ubuf(msg.partner).d;
       buf[m++] = msg.v;
       buf[m++] = msg.share;
@@ -87,7 +88,8 @@ void MessageBoard::unpack(int n, const int *list, const double *buf)
   const int count = static_cast<int>(buf[0]);
   for (int c = 0, m = 1; c < count; c++, m += 4) {
     const long code = static_cast<long>(buf[m]);
-    post(list[code / 4], (int) (code % 4), (tagint) ubuf(buf[m + 1]).i, buf[m + 2], buf[m + 3]);
+    post(list[code / KINDS], (int) (code % KINDS), (tagint) ubuf(buf[m + 1]).i, buf[m + 2],
+         buf[m + 3]);
   }
 }
 
@@ -95,7 +97,7 @@ void MessageBoard::unpack(int n, const int *list, const double *buf)
 
 EventProtocol::EventProtocol(LAMMPS *lmp, const LiquidInput &in, BridgeLinks &l) :
     Pointers(lmp), max_rounds(0), input(in), links(l), fixb(nullptr), liquid_index(-1),
-    rounds_warned(0)
+    rounds_warned(0), canonical(0)
 {
 }
 
@@ -110,10 +112,12 @@ void EventProtocol::attach(FixCapillaryBridge *store, int index)
    overflow an int however many candidates the initial pass has
 ------------------------------------------------------------------------- */
 
-EventProtocol::Census EventProtocol::census(int nrupt, int ncand, int missing,
-                                            const std::pair<tagint, tagint> &nonfinite)
+EventProtocol::Census EventProtocol::census(int rupt_flag, int cand_flag, int missing,
+                                            const std::pair<tagint, tagint> &nonfinite,
+                                            const BridgeCandidates::Oversize &oversize)
 {
-  int mine[4] = {nrupt > 0, ncand > 0, missing != 0, nonfinite.first != 0}, tot[4];
+  if (oversize.lo) cand_flag = 2;
+  int mine[4] = {rupt_flag, cand_flag, missing != 0, nonfinite.first != 0}, tot[4];
   MPI_Allreduce(mine, tot, 4, MPI_INT, MPI_MAX, world);
   fixb->comm_bytes += (double) sizeof(mine);
   if (tot[3]) {
@@ -127,7 +131,22 @@ EventProtocol::Census EventProtocol::census(int nrupt, int ncand, int missing,
                "non-finite value set by the input)", input.style(), all[0], all[1],
                update->ntimestep);
   }
-  return {tot[0] || tot[1], tot[2]};
+  if (tot[1] >= 2) {
+    // a film bridge beyond the bound of its pair (error path only): the lowest-ID one
+    tagint lo = oversize.lo ? oversize.lo : MAXTAGINT, loall;
+    MPI_Allreduce(&lo, &loall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    double d[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, dall[5];
+    if (oversize.lo && lo == loall)
+      d[0] = (double) oversize.hi, d[1] = oversize.v, d[2] = oversize.bound,
+      d[3] = MIN(oversize.ti, oversize.tj), d[4] = MAX(oversize.ti, oversize.tj);
+    MPI_Allreduce(d, dall, 5, MPI_DOUBLE, MPI_MAX, world);
+    error->all(FLERR, "pair {}: the bridge of atoms {} and {} would hold {:.6g} at step {}, "
+               "more than {:.6g} (2 F x the largest film at the set-up), which the ghost cut-off "
+               "was sized for: add 'max Vmax' to 'volume film F' of pair_coeff {} {}",
+               input.style(), loall, (tagint) dall[0], dall[1], update->ntimestep, dall[2],
+               (int) dall[3], (int) dall[4]);
+  }
+  return {tot[0] || tot[1], tot[2], tot[0] >= 2};
 }
 
 /* ----------------------------------------------------------------------
@@ -174,29 +193,45 @@ void EventProtocol::deliver(bigint *vals, int n)
 ------------------------------------------------------------------------- */
 
 void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
-                            const std::vector<BridgeCandidates::Candidate> &cand, int initial)
+                            const std::vector<BridgeCandidates::Candidate> &cand, int initial,
+                            int migrate)
 {
   double *liq = atom->dvector[liquid_index];
   const tagint *tag = atom->tag;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   board.reset(nall);
   fixb->clear_changed();
+  outflow.clear();
 
-  // an owned atom's record of the bridge to jtag ends: its share becomes free liquid
-  auto end_record = [&](int a, tagint jtag) {
+  // an owned atom's record of the bridge to jtag (radius rj, type tj) ends: its part of
+  // the bridge, in proportion to the radii (capillary_liquid_rules.h rupture_part; for
+  // a fixed volume, bit for bit the share it paid), becomes free liquid at once, or, with
+  // film volumes or migration in use, in partner-ID order once all ruptures are known
+  auto end_record = [&](int a, tagint jtag, double rj, int tj) {
     const int m = fixb->find_bridge(a, jtag);
     if (m < 0) return 0;
     fixb->mark_changed(a);
-    liq[a] += fixb->share[a][m];
+    const double s = fixb->share[a][m];
+    const double h = Capillary::rupture_part(fixb->volume[a][m], radius[a], rj);
+    if (h != s) fixb->carried[a] += h - s;    // the atom now owns its part, not its share
+    if (canonical) {
+      const Capillary::LiquidCoeff &lq = input.lc(type[a], tj);
+      const double c = lq.migration == Capillary::MIGRATE_BRIDGES ? lq.cdist : 0.0;
+      outflow.push_back({a, jtag, h, c});
+    } else {
+      liq[a] += h;
+    }
     double v;
     fixb->remove_bridge(a, jtag, v);
     return 1;
   };
   // 1. ruptures, judged by the owner of the lower ID
   for (const BridgeLinks::Rupture &r : rupt) {
-    end_record(r.i, tag[r.j]);
-    if (r.j < nlocal) end_record(r.j, tag[r.i]);
-    else board.post(r.j, MessageBoard::RUPTURE, tag[r.i], 0.0, 0.0);
+    end_record(r.i, tag[r.j], radius[r.j], type[r.j]);
+    if (r.j < nlocal) end_record(r.j, tag[r.i], radius[r.i], type[r.i]);
+    else board.post(r.j, MessageBoard::RUPTURE, tag[r.i], radius[r.i], (double) type[r.i]);
   }
   // 2. each candidate goes to the ledgers of its two atoms
   ledger.clear();
@@ -212,7 +247,7 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
   for (const MessageBoard::Message &msg : board.messages()) {
     if (msg.atom >= nlocal) continue;    // posted here, or passed on to its owner
     if (msg.kind == MessageBoard::RUPTURE) {
-      touched |= end_record(msg.atom, msg.partner);
+      touched |= end_record(msg.atom, msg.partner, msg.v, static_cast<int>(msg.share));
     } else {
       const int j = links.closest_partner(msg.atom, msg.partner);
       if (j < 0) counts[3]++;
@@ -223,6 +258,9 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
   // which the rupture judged by the lower ID's owner ends: the links are made again
   // at the next step (this step skips it, its record being gone)
   if (!force->newton_pair && touched) links.make_again();
+  // every rupture of an owned atom is known: their liquid goes to the films and, with
+  // migration bridges, to the atoms' surviving bridges (one more delivery)
+  if (canonical) credit_outflow(migrate);
 
   // 4. the ledgers in partner order, one entry per pair; where each atom's starts
   Capillary::sort_ledgers(ledger);
@@ -325,4 +363,105 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
   CapillaryCompat::forward_comm(comm, fixb);
   fixb->comm_mode = FixCapillaryBridge::COMM_LIQUID;
   fixb->clear_changed();
+}
+
+/* ----------------------------------------------------------------------
+   the liquid of this step's ruptures (film volumes or migration in use),
+   once every rupture of every owned atom is known, atom by atom in
+   partner-ID order, so that the sums have the same bits on any
+   decomposition and whatever the order the ruptures were found in:
+     - its part h of each ruptured bridge, less what migrates, goes to the
+       film (all of h for a 'migration radii' pair);
+     - what migrates (the fraction c of h, MercuryDPM's distribution
+       coefficient) is shared equally among the atom's bridges that survive
+       the step (its records now: this step's ruptures are gone and its
+       formations come later) whose type pair has a cap; with none, it goes
+       to the film too.  The parts for bridges to ghost partners travel as
+       MIGRATE messages (migrate_liquid).
+------------------------------------------------------------------------- */
+
+void EventProtocol::credit_outflow(int migrate)
+{
+  double *liq = atom->dvector[liquid_index];
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  std::sort(outflow.begin(), outflow.end());
+  inflow.clear();
+  if (migrate) board.reset(nlocal + atom->nghost);
+  for (size_t k = 0; k < outflow.size();) {
+    const int a = outflow[k].a;
+    double sent = 0.0;
+    for (; k < outflow.size() && outflow[k].a == a; k++) {
+      const double g = Capillary::migrating_part(outflow[k].h, outflow[k].c);
+      liq[a] += outflow[k].h - g;
+      sent += g;
+    }
+    if (!(sent > 0.0)) continue;
+    int n = 0;
+    for (int m = 0; m < fixb->nbridge[a]; m++) {
+      const int j = links.closest_partner(a, fixb->partner[a][m]);
+      if (j >= 0 && input.lc(type[a], type[j]).vmax > 0.0) n++;
+    }
+    if (n == 0) {
+      liq[a] += sent;
+      continue;
+    }
+    const double g = Capillary::per_recipient(sent, n);
+    for (int m = 0; m < fixb->nbridge[a]; m++) {
+      const tagint q = fixb->partner[a][m];
+      const int j = links.closest_partner(a, q);
+      if (j < 0 || !(input.lc(type[a], type[j]).vmax > 0.0)) continue;
+      inflow.push_back({a, q, type[j], g, 0.0});
+      if (j < nlocal) inflow.push_back({j, tag[a], type[a], 0.0, g});
+      else board.post(j, MessageBoard::MIGRATE, tag[a], g, (double) type[a]);
+    }
+  }
+  if (migrate) migrate_liquid();
+}
+
+/* ----------------------------------------------------------------------
+   migration, second half: the MIGRATE messages reach the owners (one more
+   delivery, only on steps with ruptures of a 'migration bridges' pair
+   anywhere); each owner then has, for every surviving bridge of its atoms,
+   what both atoms sent into it, and merges them in the same way on both
+   records (capillary_liquid_rules.h merge_into_bridge: up to the cap, the
+   excess back to the two films in proportion to what each sent), so both
+   hold the same volume.  The links of changed bridges are made again at the
+   next step, with constants for their new volume.
+------------------------------------------------------------------------- */
+
+void EventProtocol::migrate_liquid()
+{
+  deliver(nullptr, 0);
+  double *liq = atom->dvector[liquid_index];
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  for (const MessageBoard::Message &msg : board.messages())
+    if (msg.atom < nlocal && msg.kind == MessageBoard::MIGRATE)
+      inflow.push_back({msg.atom, msg.partner, static_cast<int>(msg.share), 0.0, msg.v});
+  std::sort(inflow.begin(), inflow.end());
+  int changed = 0;
+  for (size_t k = 0; k < inflow.size();) {
+    Inflow e = inflow[k++];
+    // at most one entry from each side: adding the other's 0 is exact
+    for (; k < inflow.size() && inflow[k].a == e.a && inflow[k].partner == e.partner; k++) {
+      e.own += inflow[k].own;
+      e.theirs += inflow[k].theirs;
+    }
+    const int a = e.a;
+    const int m = fixb->find_bridge(a, e.partner);
+    if (m < 0) continue;
+    const bool lo = tag[a] < e.partner;
+    const Capillary::MergedBridge r =
+        Capillary::merge_into_bridge(fixb->volume[a][m], input.lc(type[a], e.ptype).vmax,
+                                     lo ? e.own : e.theirs, lo ? e.theirs : e.own);
+    fixb->volume[a][m] = r.v;
+    fixb->share[a][m] += lo ? r.take_lo : r.take_hi;
+    liq[a] += lo ? r.back_lo : r.back_hi;
+    fixb->mark_changed(a);
+    changed = 1;
+  }
+  if (changed) links.make_again();
 }

@@ -42,7 +42,10 @@ class LiquidInput;
 // messages to the owners of ghost atoms, chained per atom, reset in O(messages)
 class MessageBoard {
  public:
-  enum { RUPTURE = 1, OFFER = 2, DECLARE = 3 };
+  // RUPTURE: v = the poster's radius, share = its type; OFFER: volume and share of a
+  // candidate; DECLARE: v = can pay; MIGRATE: v = the liquid the poster sends into
+  // their bridge, share = the poster's type
+  enum { RUPTURE = 1, OFFER = 2, DECLARE = 3, MIGRATE = 4, KINDS = 8 };
   struct Message {
     int atom, kind;
     tagint partner;
@@ -74,17 +77,27 @@ class EventProtocol : protected Pointers {
   MessageBoard board;
 
   // the per-step reduction: are there ruptures or candidates anywhere, partners missing,
-  // non-finite bridges (an ERROR naming the lowest-ID one)?  Collective.
+  // non-finite bridges (an ERROR naming the lowest-ID one)?  The flags are 0/1, and 2 for
+  // ruptures of a 'migration bridges' pair (migrate: the migration step runs) and for a
+  // film bridge beyond what the ghost cut-off was sized for (an ERROR).  Collective.
   struct Census {
-    int events, missing;
+    int events, missing, migrate;
   };
-  Census census(int nrupt, int ncand, int missing, const std::pair<tagint, tagint> &nonfinite);
-  // decides this step's events (initial: the initial distribution, no round limit).
-  // Collective; only on steps with events anywhere.
+  Census census(int rupt_flag, int cand_flag, int missing,
+                const std::pair<tagint, tagint> &nonfinite,
+                const BridgeCandidates::Oversize &oversize);
+  // decides this step's events (initial: the initial distribution, no round limit;
+  // migrate: some rupture anywhere sends liquid to other bridges).  Collective; only on
+  // steps with events anywhere.
   void resolve(const std::vector<BridgeLinks::Rupture> &rupt,
-               const std::vector<BridgeCandidates::Candidate> &cand, int initial);
+               const std::vector<BridgeCandidates::Candidate> &cand, int initial,
+               int migrate = 0);
   int max_rounds;    // the most rounds a step has needed
   static constexpr int MAX_ROUNDS = 32;
+  // film volumes or migration in use: the liquid of ruptures is credited atom by atom
+  // in partner-ID order (the same bits on any decomposition); otherwise at once, as
+  // found (the order of the study's model, unchanged)
+  void set_canonical(int on) { canonical = on; }
 
  private:
   const LiquidInput &input;
@@ -93,6 +106,33 @@ class EventProtocol : protected Pointers {
   int liquid_index;
   int rounds_warned;
   std::vector<Capillary::LedgerEntry<tagint>> ledger;    // this step's, of owned atoms
+  // this step's ruptures of owned atoms whose liquid is credited in partner-ID order
+  // (with film volumes or migration: the same bits on any decomposition)
+  struct Outflow {
+    int a;
+    tagint partner;
+    double h, c;    // the atom's part of the bridge, the fraction sent to other bridges
+    bool operator<(const Outflow &o) const
+    {
+      return a < o.a || (a == o.a && partner < o.partner);
+    }
+  };
+  std::vector<Outflow> outflow;
+  // liquid sent into a surviving bridge of owned atom a: by a (own) and its partner
+  struct Inflow {
+    int a;
+    tagint partner;
+    int ptype;
+    double own, theirs;
+    bool operator<(const Inflow &o) const
+    {
+      return a < o.a || (a == o.a && partner < o.partner);
+    }
+  };
+  std::vector<Inflow> inflow;
+  int canonical;    // credit ruptures through outflow (film volumes or migration in use)
+  void credit_outflow(int migrate);
+  void migrate_liquid();
   // carries the board to the owners; vals[0..n) are summed over the ranks in the same
   // reduction that says whether everything arrived
   void deliver(bigint *vals, int n);

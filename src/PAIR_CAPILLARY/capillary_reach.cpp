@@ -45,8 +45,9 @@ void BridgeReach::init(const double *maxrad_dynamic, const double *maxrad_frozen
       if (!c.cap) continue;
       const double ri = MAX(maxrad_dynamic[i], maxrad_frozen[i]);
       const double rj = MAX(maxrad_dynamic[j], maxrad_frozen[j]);
-      if (ri + rj + c.drupt > reach) {
-        reach = ri + rj + c.drupt;
+      // the largest bridge the pair can hold (its cap, V_b, or the film bound)
+      if (ri + rj + c.dreach > reach) {
+        reach = ri + rj + c.dreach;
         ireach = i;
         jreach = j;
       }
@@ -97,23 +98,23 @@ void BridgeReach::check_box(int i, int j)
   const LiquidCoeff &c = input.lc(i, j);
   if (!std::isfinite(reach))
     error->all(FLERR, "pair {}: the bridge reach of types {} {} is not finite (bridge volume "
-               "{})", input.style(), i, j, c.vbridge);
+               "{})", input.style(), i, j, c.vreach);
   // in 2D (dimension 2) the atoms lie in the x-y plane: z takes no part
   const int ndim = domain->dimension;
   for (int d = 0; d < ndim; d++) {
     if (domain->periodicity[d] && 2.0 * (reach + skin) > prd[d])
       error->all(FLERR, "pair {}: the bridge reach {:.6g} (types {} {}: 2 R_max + d_rupt, "
-                 "d_rupt = {:.6g} for bridge volume {:.6g}) plus the skin {:.6g} is more than "
-                 "half the periodic box length {:.6g} in {}: a bridge could link an atom to two "
-                 "images of its partner; use a longer box or a smaller volume", input.style(),
-                 reach, i, j, c.drupt, c.vbridge, skin, prd[d], dim[d]);
+                 "d_rupt = {:.6g} for the largest bridge volume {:.6g}) plus the skin {:.6g} is "
+                 "more than half the periodic box length {:.6g} in {}: a bridge could link an "
+                 "atom to two images of its partner; use a longer box or a smaller volume",
+                 input.style(), reach, i, j, c.dreach, c.vreach, skin, prd[d], dim[d]);
   }
   const double lmax = MAX(prd[0], MAX(prd[1], ndim == 3 ? prd[2] : 0.0));
   if (reach > lmax)
-    error->all(FLERR, "pair {}: the bridge reach {:.6g} (types {} {}: d_rupt = {:.6g} for "
-               "bridge volume {:.6g}) is longer than the box ({:.6g} x {:.6g} x {:.6g}): every "
-               "pair of wet atoms would be bridged; check the bridge volume", input.style(), reach,
-               i, j, c.drupt, c.vbridge, prd[0], prd[1], prd[2]);
+    error->all(FLERR, "pair {}: the bridge reach {:.6g} (types {} {}: d_rupt = {:.6g} for the "
+               "largest bridge volume {:.6g}) is longer than the box ({:.6g} x {:.6g} x {:.6g}): "
+               "every pair of wet atoms would be bridged; check the bridge volume", input.style(),
+               reach, i, j, c.dreach, c.vreach, prd[0], prd[1], prd[2]);
 }
 
 /* ----------------------------------------------------------------------

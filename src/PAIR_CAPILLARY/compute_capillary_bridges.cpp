@@ -47,7 +47,8 @@ void ComputeCapillaryBridges::init()
 
 /* ----------------------------------------------------------------------
    rows: both IDs (lower first), gap, volume, capillary force magnitude
-   (attractive), lubrication force (positive when repulsive).  A bridge is
+   (attractive), lubrication force (positive when repulsive), viscous
+   dissipation rate f_vis v_n (>= 0, energy/time).  A bridge is
    listed when both of its atoms are in the group.
    Cost: O(bridges of the rank's atoms), no communication.
 ------------------------------------------------------------------------- */
@@ -74,8 +75,8 @@ void ComputeCapillaryBridges::compute_local()
             n++;
             continue;
           }
-          double gap, fc, fl;
-          const int j = pair->bridge_state(i, m, gap, fc, fl);
+          double gap, fc, fl, diss;
+          const int j = pair->bridge_state(i, m, gap, fc, fl, diss);
           if (j < 0)
             error->one(FLERR, "compute capillary/bridges: the partner {} of atom {} is not "
                        "among this rank's ghost atoms", jt, tag[i]);
@@ -87,6 +88,7 @@ void ComputeCapillaryBridges::compute_local()
           row[VOLUME] = fixb->volume[i][m];
           row[FCAP] = fc;
           row[FLUB] = fl;
+          row[DISS] = diss;
         }
       }
       if (pass == 0 && n > nmax) {

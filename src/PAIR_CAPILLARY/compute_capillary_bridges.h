@@ -28,7 +28,7 @@ class ComputeCapillaryBridges : public Compute {
   void compute_local() override;
   double memory_usage() override;
 
-  enum { ID1, ID2, GAP, VOLUME, FCAP, FLUB, NCOLS };
+  enum { ID1, ID2, GAP, VOLUME, FCAP, FLUB, DISS, NCOLS };
 
  private:
   int nmax;

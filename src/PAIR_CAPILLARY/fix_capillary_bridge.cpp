@@ -26,8 +26,10 @@ using namespace FixConst;
 
 FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr), share(nullptr),
-    carried(nullptr), selftag(nullptr), comm_mode(COMM_LIQUID), board(nullptr), comm_bytes(0.0),
-    comm_steps(0), nbridge_out(nullptr), leaving(nullptr), nmax_grown(0), vector_stamp(-1)
+    carried(nullptr), selftag(nullptr), wcap_local(0.0), wlub_local(0.0), tally(0),
+    ftally(nullptr), fprev(nullptr), comm_mode(COMM_LIQUID), board(nullptr),
+    comm_rmode(REVERSE_BOARD), comm_bytes(0.0), comm_steps(0), nbridge_out(nullptr),
+    leaving(nullptr), nmax_grown(0), vector_stamp(-1)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix CAPILLARY/BRIDGE command: expected 'maxbridge'");
   maxbridge = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -40,11 +42,11 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   create_attribute = 1;
   comm_forward = 3;    // 2 per ghost; the sparse form after events needs a header
   comm_reverse = MessageBoard::SLOT;
-  maxexchange = 3 + 3 * maxbridge;
+  maxexchange = 3 + 3 * maxbridge + 6;    // 6: the energy tallies' last forces
 
   // global vector: see compute_vector()
   vector_flag = 1;
-  size_vector = 13;
+  size_vector = 15;
   global_freq = 1;
   extvector = 0;
   // per-atom vector: number of bridges
@@ -76,6 +78,30 @@ FixCapillaryBridge::~FixCapillaryBridge()
   memory->destroy(selftag);
   memory->destroy(leaving);
   memory->destroy(nbridge_out);
+  memory->destroy(ftally);
+  memory->destroy(fprev);
+}
+
+/* ----------------------------------------------------------------------
+   the energy tallies' per-atom forces exist only while the tallies are on;
+   switched on between runs they start from zero forces, which the set-up's
+   force call replaces before any step is tallied
+------------------------------------------------------------------------- */
+
+void FixCapillaryBridge::enable_tally(int on)
+{
+  if (on == tally) return;
+  tally = on;
+  if (!on) {
+    memory->destroy(ftally);
+    memory->destroy(fprev);
+    ftally = fprev = nullptr;
+    return;
+  }
+  memory->create(ftally, nmax_grown, 6, "capillary/bridge:ftally");
+  memory->create(fprev, nmax_grown, 6, "capillary/bridge:fprev");
+  for (int i = 0; i < nmax_grown; i++)
+    for (int k = 0; k < 6; k++) ftally[i][k] = fprev[i][k] = 0.0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -161,7 +187,9 @@ void FixCapillaryBridge::update_output()
    9 liquid removed with atoms, 10 bridges ended by the removal of a partner,
    11 liquid added with new atoms (fix capillary/wet); 8 = initial + 11;
    12, 13 bytes the liquid model packed for communication per force call
-   in this run, largest rank and mean over ranks
+   in this run, largest rank and mean over ranks;
+   14, 15 work done so far by the capillary and by the lubrication forces
+   (pair_style ... tally yes; 0 otherwise)
 ------------------------------------------------------------------------- */
 
 double FixCapillaryBridge::compute_vector(int n)
@@ -179,13 +207,14 @@ double FixCapillaryBridge::compute_vector(int n)
   if (in_run && vector_stamp == update->ntimestep) return vector_cache[n];
   const int nlocal = atom->nlocal;
   const double *liq = (liquid_index >= 0) ? atom->dvector[liquid_index] : nullptr;
-  double one[6] = {0.0, 0.0, 0.0, vremoved_local, vadded_local, perstep}, all[6];
+  double one[8] = {0.0, 0.0, 0.0, vremoved_local, vadded_local, perstep, wcap_local, wlub_local},
+         all[8];
   for (int i = 0; i < nlocal; i++) {
     one[0] += nbridge[i];
     for (int m = 0; m < nbridge[i]; m++) one[1] += volume[i][m];
     if (liq) one[2] += liq[i];
   }
-  MPI_Allreduce(one, all, 6, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(one, all, 8, MPI_DOUBLE, MPI_SUM, world);
   // each bridge is stored on both of its atoms
   all[0] *= 0.5;
   all[1] *= 0.5;
@@ -203,6 +232,8 @@ double FixCapillaryBridge::compute_vector(int n)
   v[10] = all[4];
   v[11] = 0.0;    // not cached (above)
   v[12] = all[5] / comm->nprocs;
+  v[13] = all[6];
+  v[14] = all[7];
   vector_stamp = in_run ? update->ntimestep : -1;
   return v[n];
 }
@@ -221,10 +252,16 @@ void FixCapillaryBridge::grow_arrays(int nmax)
   memory->grow(selftag, nmax, "capillary/bridge:selftag");
   memory->grow(leaving, nmax, "capillary/bridge:leaving");
   memory->grow(nbridge_out, nmax, "capillary/bridge:nbridge_out");
+  if (tally) {
+    memory->grow(ftally, nmax, 6, "capillary/bridge:ftally");
+    memory->grow(fprev, nmax, 6, "capillary/bridge:fprev");
+  }
   for (int i = old; i < nmax; i++) {
     nbridge[i] = leaving[i] = 0;
     nbridge_out[i] = carried[i] = 0.0;
     selftag[i] = 0;
+    if (tally)
+      for (int k = 0; k < 6; k++) ftally[i][k] = fprev[i][k] = 0.0;
   }
   nmax_grown = nmax;
   vector_atom = nbridge_out;
@@ -234,6 +271,8 @@ void FixCapillaryBridge::set_arrays(int i)
 {
   nbridge[i] = leaving[i] = 0;
   nbridge_out[i] = carried[i] = 0.0;
+  if (tally)
+    for (int k = 0; k < 6; k++) fprev[i][k] = 0.0;
   selftag[i] = 0;    // new: its ID is taken when first seen, not followed as a renumbering
   // and no liquid: fix property/atom of 2021 leaves a new atom the d_liquid of
   // whichever atom held the slot before, which would create liquid from nothing.
@@ -269,6 +308,8 @@ void FixCapillaryBridge::copy_arrays(int i, int j, int delflag)
     volume[j][m] = volume[i][m];
     share[j][m] = share[i][m];
   }
+  if (tally)
+    for (int k = 0; k < 6; k++) fprev[j][k] = fprev[i][k];
 }
 
 // an atom packed for the exchange beyond a non-periodic boundary is dropped by
@@ -299,6 +340,8 @@ int FixCapillaryBridge::pack_exchange(int i, double *buf)
     buf[n++] = volume[i][m];
     buf[n++] = share[i][m];
   }
+  if (tally)
+    for (int k = 0; k < 6; k++) buf[n++] = fprev[i][k];
   return n;
 }
 
@@ -315,6 +358,8 @@ int FixCapillaryBridge::unpack_exchange(int nlocal, double *buf)
     volume[nlocal][m] = buf[n++];
     share[nlocal][m] = buf[n++];
   }
+  if (tally)
+    for (int k = 0; k < 6; k++) fprev[nlocal][k] = buf[n++];
   return n;
 }
 
@@ -324,22 +369,26 @@ int FixCapillaryBridge::unpack_exchange(int nlocal, double *buf)
 void FixCapillaryBridge::write_restart(FILE *fp)
 {
   const double removed = removed_liquid(), added = added_liquid();
-  // maxbridge is stored negated: the mark of this layout of 9 values (older files
-  // hold 6, with maxbridge positive)
-  double list[9] = {(double) nformed, (double) nruptured, (double) ndrained,
-                    vdrained,         (double) initialised, -(double) maxbridge,
-                    removed,          (double) nended,      added};
+  double w[2] = {wcap_local, wlub_local}, wall[2];
+  MPI_Allreduce(w, wall, 2, MPI_DOUBLE, MPI_SUM, world);
+  // the mark of the layout is in maxbridge (1 to 1000): -(maxbridge + 2000) for this one
+  // of 11 values, -maxbridge for the 9 values before the energy tallies, +maxbridge
+  // for the 6 values of the first files
+  double list[11] = {(double) nformed, (double) nruptured, (double) ndrained,
+                     vdrained,         (double) initialised, -(double) (maxbridge + 2000),
+                     removed,          (double) nended,      added,
+                     wall[0],          wall[1]};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 9, fp);
+    fwrite(list, sizeof(double), 11, fp);
   }
 }
 
 void FixCapillaryBridge::restart(char *buf)
 {
   auto list = (double *) buf;
-  const int n = (list[5] < 0.0) ? 9 : 6;
+  const int n = (list[5] < -1500.0) ? 11 : (list[5] < 0.0) ? 9 : 6;
   nformed = (bigint) list[0];
   nruptured = (bigint) list[1];
   ndrained = (bigint) list[2];
@@ -349,7 +398,9 @@ void FixCapillaryBridge::restart(char *buf)
   vremoved_local = (n >= 8 && comm->me == 0) ? list[6] : 0.0;
   vadded_local = (n >= 9 && comm->me == 0) ? list[8] : 0.0;
   nended = (n >= 8) ? (bigint) list[7] : 0;
-  const int mb = static_cast<int>(fabs(list[5]));
+  wcap_local = (n >= 11 && comm->me == 0) ? list[9] : 0.0;
+  wlub_local = (n >= 11 && comm->me == 0) ? list[10] : 0.0;
+  const int mb = static_cast<int>(fabs(list[5])) - (n == 11 ? 2000 : 0);
   if (mb > maxbridge)
     error->all(FLERR, "pair granular/capillary: restart has maxbridge {} > {}; "
                "use pair_style granular/capillary maxbridge {}", mb, maxbridge, mb);
@@ -365,6 +416,7 @@ int FixCapillaryBridge::pack_restart(int i, double *buf)
     buf[n++] = volume[i][m];
     buf[n++] = share[i][m];
   }
+  // no energy-tally forces: every run's set-up makes them again
   buf[0] = n;
   return n;
 }
@@ -525,13 +577,25 @@ void FixCapillaryBridge::clear_changed()
 
 int FixCapillaryBridge::pack_reverse_comm(int n, int first, double *buf)
 {
-  const int m = board ? board->pack(n, first, buf) : 0;
+  int m = 0;
+  if (comm_rmode == REVERSE_TALLY) {
+    for (int i = first; i < first + n; i++)
+      for (int k = 0; k < 6; k++) buf[m++] = ftally[i][k];
+  } else if (board) {
+    m = board->pack(n, first, buf);
+  }
   comm_bytes += (double) m * sizeof(double);
   return m;
 }
 
 void FixCapillaryBridge::unpack_reverse_comm(int n, int *list, double *buf)
 {
+  if (comm_rmode == REVERSE_TALLY) {
+    int m = 0;
+    for (int k = 0; k < n; k++)
+      for (int c = 0; c < 6; c++) ftally[list[k]][c] += buf[m++];
+    return;
+  }
   if (board) board->unpack(n, list, buf);
 }
 
@@ -541,5 +605,6 @@ double FixCapillaryBridge::memory_usage()
 {
   const double nmax = atom->nmax;
   return nmax * (2 * sizeof(int) + 2 * sizeof(double) + sizeof(tagint) +
-                 maxbridge * (sizeof(tagint) + 2 * sizeof(double)));
+                 maxbridge * (sizeof(tagint) + 2 * sizeof(double)) +
+                 (tally ? 12 * sizeof(double) : 0));
 }

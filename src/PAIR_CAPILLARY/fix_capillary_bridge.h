@@ -50,6 +50,14 @@ class FixCapillaryBridge : public Fix {
   int liquid_index;                       // index of d_liquid in atom->dvector (set by pair)
   double vremoved_local;                  // liquid of atoms removed on this rank (not global)
   double vadded_local;                    // liquid given to new atoms on this rank
+  // energy tallies (pair_style ... tally yes): the work of the capillary and lubrication
+  // forces on this rank's atoms so far (summed for output and restart), this step's
+  // bridge forces on each local and ghost atom and the last step's on each owned one
+  // (6 doubles each: capillary xyz, lubrication xyz; allocated only when on)
+  double wcap_local, wlub_local;
+  int tally;
+  double **ftally, **fprev;
+  void enable_tally(int on);
 
   int add_bridge(int i, tagint jtag, double v, double s);    // 0 if full
   int remove_bridge(int i, tagint jtag, double &v);          // 0 if absent
@@ -97,8 +105,11 @@ class FixCapillaryBridge : public Fix {
   std::vector<tagint> flag;    // per local and ghost atom, for COMM_FLAG
 
   // the event protocol's message board (capillary_protocol.h), carried from ghost copies
-  // to owners by this fix's fixed-size reverse comm (comm_reverse doubles per atom)
+  // to owners by this fix's fixed-size reverse comm (comm_reverse doubles per atom); or,
+  // for the energy tallies, the bridge forces on ghost copies (6 doubles per atom)
   class MessageBoard *board;
+  enum { REVERSE_BOARD, REVERSE_TALLY };
+  int comm_rmode;
 
   // bytes this rank packed for the liquid model's communication since the run started
   // (neighbour comms, self copies of periodic images included, and the payloads of its
@@ -113,7 +124,7 @@ class FixCapillaryBridge : public Fix {
   bool outside_box(int i) const;
   // compute_vector: the reduced values of this step, one reduction for all elements
   // during a run (outside a run every call sums again: set may have changed d_liquid)
-  double vector_cache[13];
+  double vector_cache[15];
   bigint vector_stamp;
   std::vector<char> changed;
   std::vector<int> changed_list;
