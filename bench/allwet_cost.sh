@@ -9,7 +9,12 @@
 #      dry (LAMMPS's own part), and of the difference (the liquid model's part);
 #   3. the set-up (the initial bridges, logged by the pair style) against the number of
 #      wet beads, SETUP_EDGES (default 22 47 100: 1.06e4, 1.04e5, 1.0e6 beads), with the
-#      fitted exponent of t = a N^b.
+#      fitted exponent of t = a N^b;
+#   4. the liquid choices of issue 24 side by side with the default (volume 2e-11): the
+#      bridge volume from the films (volume film 0.1: the same 2e-11 from films of 1e-10),
+#      migration at rupture (volume 2e-11 max 4e-11 migration bridges 0.5), the energy
+#      tallies (pair_style ... tally yes) and all three; ns per bridge-step over the dry
+#      deck and the ratio of each to the default (CHOICES=0 skips them).
 # Interleaved repetitions, medians.  REPS=5 STEPS=2000 EDGE=16 by default; LAMMPS_VERSION
 # picks the LAMMPS (default 2026).
 set -euo pipefail
@@ -18,15 +23,21 @@ set -euo pipefail
 reps=${REPS:-5}; steps=${STEPS:-2000}; edge=${EDGE:-16}
 setup_edges=${SETUP_EDGES:-22 47 100}
 old=${OLD:-}
+choices=${CHOICES:-1}
 tmp=$(mktemp -d)
+# the liquid choices (section 4): key, pair_coeff volume words, tally
+choice_keys=(cfilm cmig ctally call)
+declare -A choice_vol=([cfilm]="volume film 0.1" [cmig]="volume 2e-11 max 4e-11 migration bridges 0.5"
+                       [ctally]="volume 2e-11" [call]="volume film 0.1 max 4e-11 migration bridges 0.5")
+declare -A choice_tally=([cfilm]=no [cmig]=no [ctally]=yes [call]=yes)
 deck=$here/bench/in.dry
 declare -A t nb
 
-run1() {  # run1 KEY NP style plugin edge steps
+run1() {  # run1 KEY NP style plugin edge steps [more -var NAME VALUE ...]
   local key=$1 np=$2 st=$3 pl=$4 e=$5 s=$6 out
   out=$tmp/$key.$RANDOM.out
   local cmd=("$LMP" -in "$deck" -var style "$st" -var wet 1 -var plugin "$pl" -var edge "$e"
-             -var steps "$s" -var thermo 100 -log none -screen "$out")
+             -var steps "$s" -var thermo 100 "${@:7}" -log none -screen "$out")
   [ "$np" -gt 1 ] && cmd=(mpirun --allow-run-as-root --oversubscribe -np "$np" "${cmd[@]}")
   (cd "$tmp" && "${cmd[@]}" > /dev/null)
   t[$key]="${t[$key]:-} $(grep 'Loop time' "$out" | awk '{print $4}')"
@@ -40,6 +51,11 @@ for r in $(seq "$reps"); do
   run1 hdry 1 gran_hooke "$plugin" "$edge" "$steps"
   run1 hwet 1 hooke_capillary "$plugin" "$edge" "$steps"
   [ -n "$old" ] && run1 oldwet 1 capillary "$old" "$edge" "$steps"
+  if [ "$choices" = 1 ]; then
+    for k in "${choice_keys[@]}"; do
+      run1 "$k" 1 capillary "$plugin" "$edge" "$steps" -var volume "${choice_vol[$k]}" -var tally "${choice_tally[$k]}"
+    done
+  fi
   run1 wet20n1 1 capillary "$plugin" 20 "$((steps / 2))"
   run1 wet20n2 2 capillary "$plugin" 20 "$((steps / 2))"
   run1 dry20n1 1 granular "$plugin" 20 "$((steps / 2))"
@@ -61,6 +77,19 @@ printf "  %-36s %8.3f\n" "gran/hooke/history (dry reference)" "$(med hdry)"
 printf "  %-36s %8.3f %10s %14s %8s\n" "gran/hooke/history/capillary" "$(med hwet)" "${nb[hwet]}" \
   "$(nsper "$(med hwet)" "$(med hdry)" "${nb[hwet]}")" "$(ratio "$(med hwet)" "$(med hdry)")"
 echo "  granular/capillary / gran/hooke/history/capillary (wet): $(ratio "$(med wet)" "$(med hwet)")"
+if [ "$choices" = 1 ]; then
+  echo "liquid choices (issue 24), the same deck and run, 1 rank:"
+  printf "  %-58s %8s %10s %14s %12s\n" "pair_coeff words / pair_style" "time (s)" "bridges" "ns/bridge-step" "/ default"
+  printf "  %-58s %8.3f %10s %14s %12s\n" "volume 2e-11 (default)" "$(med wet)" "${nb[wet]}" \
+    "$(nsper "$(med wet)" "$(med dry)" "${nb[wet]}")" "1.000"
+  for k in "${choice_keys[@]}"; do
+    label="${choice_vol[$k]}"; [ "${choice_tally[$k]}" = yes ] && label="$label, tally yes"
+    printf "  %-58s %8.3f %10s %14s %12s\n" "$label" "$(med "$k")" "${nb[$k]}" \
+      "$(nsper "$(med "$k")" "$(med dry)" "${nb[$k]}")" "$(ratio "$(med "$k")" "$(med wet)")"
+  done
+  echo "  (/ default: loop time over that of the default; the liquid model's own part is"
+  echo "   ns/bridge-step, each over the same dry deck)"
+fi
 echo "2 ranks against 1, 8000 beads, $((steps / 2)) steps:"
 echo "  wet (granular/capillary): t1 $(med wet20n1) s, t2 $(med wet20n2) s, speed-up $(ratio "$(med wet20n1)" "$(med wet20n2)")"
 echo "  dry (pair granular, the same beads): t1 $(med dry20n1) s, t2 $(med dry20n2) s, speed-up $(ratio "$(med dry20n1)" "$(med dry20n2)")"

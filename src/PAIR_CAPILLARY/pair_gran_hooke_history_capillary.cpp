@@ -43,6 +43,7 @@ PairGranHookeHistoryCapillary::~PairGranHookeHistoryCapillary()
 /* ----------------------------------------------------------------------
    pair_style gran/hooke/history/capillary Kn Kt gamma_n gamma_t xmu dampflag
    [limit_damping] [maxbridge N] [formation contact|none] [initial yes|no]
+   [tally yes|no]
 ------------------------------------------------------------------------- */
 
 void PairGranHookeHistoryCapillary::settings(int narg, char **arg)
@@ -56,7 +57,7 @@ void PairGranHookeHistoryCapillary::settings(int narg, char **arg)
   if (pass.size() != 6 && pass.size() != 7)
     error->all(FLERR, "Illegal pair_style {} command: expected Kn Kt gamma_n gamma_t xmu "
                "dampflag [limit_damping] [maxbridge N] [formation contact|none] "
-               "[initial yes|no], got {} value(s)", STYLE, pass.size());
+               "[initial yes|no] [tally yes|no], got {} value(s)", STYLE, pass.size());
   PairGranHookeHistory::settings((int) pass.size(), pass.data());
 }
 
@@ -71,7 +72,7 @@ void PairGranHookeHistoryCapillary::coeff(int narg, char **arg)
   std::vector<char *> contact = engine->coeff(narg, arg);
   if (contact.size() > 2)
     error->all(FLERR, "pair_coeff {}: unknown keyword {} (the contact is set by pair_style; "
-               "liquid keywords: capillary, model, volume, decay, lubrication)", STYLE,
+               "liquid keywords: capillary, model, volume, migration, decay, lubrication)", STYLE,
                contact[2]);
   PairGranHookeHistory::coeff((int) contact.size(), contact.data());
 }
