@@ -434,6 +434,28 @@ void BridgeLinks::add(int i, int j, double vb)
   if (keep_link(i, j)) links.push_back(make_link(i, j, vb));
 }
 
+void BridgeLinks::volume_changed(int i)
+{
+  if ((int) vflag.size() <= i) vflag.resize(atom->nlocal > i ? atom->nlocal : i + 1, 0);
+  if (!vflag[i]) {
+    vflag[i] = 1;
+    vchanged.push_back(i);
+  }
+}
+
+// the links of atoms whose bridge volumes changed: constants for the volume now (one
+// pass over the links, a record lookup only for those atoms' links)
+void BridgeLinks::refresh_volumes()
+{
+  for (Link &l : links) {
+    if (l.i >= (int) vflag.size() || !vflag[l.i]) continue;
+    const int m = fixb->find_bridge(l.i, l.jtag);
+    if (m >= 0 && fixb->volume[l.i][m] != l.vb) l = make_link(l.i, l.j, fixb->volume[l.i][m]);
+  }
+  for (int i : vchanged) vflag[i] = 0;
+  vchanged.clear();
+}
+
 void BridgeLinks::finish()
 {
   for (int k : deferred) {
@@ -451,6 +473,7 @@ void BridgeLinks::finish()
   ruptured.clear();
   deferred.clear();
   nold = (int) links.size();
+  if (!vchanged.empty()) refresh_volumes();
 }
 
 /* ---------------------------------------------------------------------- */

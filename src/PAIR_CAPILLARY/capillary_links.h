@@ -65,6 +65,9 @@ class BridgeLinks : protected Pointers {
   // a new bridge of owned atom i to the image j of its partner: a link if this rank
   // evaluates it; its force is applied by finish()
   void add(int i, int j, double vb);
+  // the volume of a bridge of owned atom i changed (migration): its link gets new
+  // constants in finish(), so that the step's forces all use the volumes of its start
+  void volume_changed(int i);
   void finish();
   // energy tallies: this step's bridge forces on each atom (cleared before the pass),
   // and the work they did (after finish; collective with newton on)
@@ -103,6 +106,9 @@ class BridgeLinks : protected Pointers {
   std::vector<Rupture> rupt;
   std::vector<int> ruptured;      // indices of links that ruptured this step
   std::vector<int> deferred;      // links whose force waits for the events
+  std::vector<char> vflag;        // owned atoms whose bridge volumes changed this step
+  std::vector<int> vchanged;
+  void refresh_volumes();
 
   void build_map();
   void build_links();

@@ -427,8 +427,8 @@ void EventProtocol::credit_outflow(int migrate)
    what both atoms sent into it, and merges them in the same way on both
    records (capillary_liquid_rules.h merge_into_bridge: up to the cap, the
    excess back to the two films in proportion to what each sent), so both
-   hold the same volume.  The links of changed bridges are made again at the
-   next step, with constants for their new volume.
+   hold the same volume.  The links of changed bridges get constants for
+   their new volume at the end of the step (BridgeLinks::finish).
 ------------------------------------------------------------------------- */
 
 void EventProtocol::migrate_liquid()
@@ -442,7 +442,6 @@ void EventProtocol::migrate_liquid()
     if (msg.atom < nlocal && msg.kind == MessageBoard::MIGRATE)
       inflow.push_back({msg.atom, msg.partner, static_cast<int>(msg.share), 0.0, msg.v});
   std::sort(inflow.begin(), inflow.end());
-  int changed = 0;
   for (size_t k = 0; k < inflow.size();) {
     Inflow e = inflow[k++];
     // at most one entry from each side: adding the other's 0 is exact
@@ -454,14 +453,14 @@ void EventProtocol::migrate_liquid()
     const int m = fixb->find_bridge(a, e.partner);
     if (m < 0) continue;
     const bool lo = tag[a] < e.partner;
+    const double vold = fixb->volume[a][m];
     const Capillary::MergedBridge r =
-        Capillary::merge_into_bridge(fixb->volume[a][m], input.lc(type[a], e.ptype).vmax,
+        Capillary::merge_into_bridge(vold, input.lc(type[a], e.ptype).vmax,
                                      lo ? e.own : e.theirs, lo ? e.theirs : e.own);
     fixb->volume[a][m] = r.v;
     fixb->share[a][m] += lo ? r.take_lo : r.take_hi;
     liq[a] += lo ? r.back_lo : r.back_hi;
     fixb->mark_changed(a);
-    changed = 1;
+    if (r.v != vold) links.volume_changed(a);
   }
-  if (changed) links.make_again();
 }
