@@ -3,8 +3,8 @@
 
    Pure functions for fix agglomerate, free of LAMMPS so that unit tests
    can call them: connected components of a graph, eigenvalues of a
-   symmetric 3x3 tensor, and the axes of the uniform ellipsoid that has a
-   given gyration tensor.
+   symmetric 3x3 tensor, the axes of the uniform ellipsoid that has a
+   given gyration tensor, and the three readings of the breakage M_b.
 ------------------------------------------------------------------------- */
 
 #ifndef CAPILLARY_AGGLOMERATE_GEOMETRY_H
@@ -137,11 +137,63 @@ inline void equivalent_ellipsoid(const double g[9], double &long_axis, double &m
   mean_diameter = 2.0 * (semi[0] + semi[1] + semi[2]) / 3.0;
 }
 
+// 2D (the atoms in the x-y plane): a uniform solid ellipse of semi-axes a, b has the
+// gyration tensor diag(a^2, b^2) / 4 in its principal frame.  From the in-plane
+// components gxx, gxy, gyy, the equivalent ellipse's long axis (2 a_max) and mean
+// diameter D = a + b.
+inline void equivalent_ellipse(double gxx, double gxy, double gyy, double &long_axis,
+                               double &mean_diameter)
+{
+  const double mean = 0.5 * (gxx + gyy);
+  const double half = std::sqrt(0.25 * (gxx - gyy) * (gxx - gyy) + gxy * gxy);
+  const double a = std::sqrt(4.0 * std::max(0.0, mean + half));
+  const double b = std::sqrt(4.0 * std::max(0.0, mean - half));
+  long_axis = 2.0 * a;
+  mean_diameter = a + b;
+}
+
 // Elongation M_g = ln(l / D); 0 for a sphere, and 0 for an empty set.
 inline double elongation(double long_axis, double mean_diameter)
 {
   if (mean_diameter <= 0.0 || long_axis <= 0.0) return 0.0;
   return std::log(long_axis / mean_diameter);
+}
+
+// The three readings of the study's breakage (its Eq. 14: "the ratio of the number N_lostc
+// of broken capillary contacts to the total number of capillary contacts N_ci at the
+// initial state") when bridges may form again; doc/fix_agglomerate.rst.  All over the
+// bonds of the first analysis, nbond0:
+//   every:   every bond lost since then (rupture or drainage), re-formed ones again;
+//   initial: the bonds of the first analysis that do not exist now (one that broke and
+//            formed again exists);
+//   net:     bonds then less bonds now (bonds formed later make up for lost ones; may be
+//            negative).
+// Without re-formation all three are equal.  0 when there was no bond at the start.
+struct Breakage {
+  double every, initial, net;
+};
+
+template <class Int>
+inline Breakage breakage(Int nbond0, Int nlost_events, Int ninitial_lost, Int nbond_now)
+{
+  if (nbond0 <= 0) return {0.0, 0.0, 0.0};
+  const double n0 = (double) nbond0;
+  return {(double) nlost_events / n0, (double) ninitial_lost / n0,
+          (double) (nbond0 - nbond_now) / n0};
+}
+
+// How many of an atom's initial partners (init, n0 IDs) it still has a bridge to, given
+// its partners now (now, n IDs).  O(n0 n): both lists hold at most a few tens of IDs.
+template <class Tag> inline int bonds_present(const Tag *init, int n0, const Tag *now, int n)
+{
+  int found = 0;
+  for (int a = 0; a < n0; a++)
+    for (int b = 0; b < n; b++)
+      if (now[b] == init[a]) {
+        found++;
+        break;
+      }
+  return found;
 }
 
 }    // namespace Capillary
