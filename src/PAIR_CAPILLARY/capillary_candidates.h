@@ -9,9 +9,14 @@
      - the initial distribution: every pair of wet atoms whose gap is at most
        d_rupt, found in cells of the bridge reach among the wet local and
        ghost atoms: O(wet atoms), never all pairs.
+   The volume and shares of each candidate follow its type pair's rule
+   (fixed V_b, or a fraction of the two films at the start of the step;
+   capillary_liquid_rules.h); a film bridge beyond the bound the ghost
+   cut-off was sized for is noted for the census's ERROR.
    Owns the largest radius and the smallest new-bridge volume of each type
-   (from init) and this step's candidates.
-   Calls: input (coefficients), the store (existing bridges).  Called by:
+   (from init), this step's candidates and the lowest-ID oversized one.
+   Calls: input (coefficients), the store (existing bridges), the liquid
+   rules.  Called by:
    the facade; the event protocol reads the candidates.
 ------------------------------------------------------------------------- */
 

@@ -3,9 +3,10 @@
 
    Bridge engine, unit "input": what the user asked for.
    Owns the pair_style settings of the liquid model (maxbridge, formation,
-   initial), the liquid coefficients of every type pair (one LiquidCoeff
-   each, mixed in mix()), the lookup of named liquids in the liquids file,
-   and every pair_coeff line for restart files.
+   initial, tally), the liquid coefficients of every type pair (one
+   LiquidCoeff each, with its volume and migration rules, mixed in mix()),
+   the lookup of named liquids in the liquids file, and every pair_coeff
+   line for restart files.
    Calls no other unit.  Called by the engine facade (parsing, mixing,
    restart); read by every other unit (coefficients, settings).
 ------------------------------------------------------------------------- */

@@ -9,7 +9,10 @@
    (capillary_kernel.h), made once.  Per step, pass() finds the ruptures and
    the non-finite bridges and applies every other bridge force at once;
    finish() applies the forces that waited for the step's events and drops
-   the ruptured links.  single() and bridge_state() use the same kernel.
+   the ruptured links; links whose volume migration changed get new constants
+   there.  With 'tally yes' a second instance of the pass keeps each atom's
+   capillary and lubrication forces apart, and tally_work() adds the step's
+   work.  single() and bridge_state() use the same kernel.
    Calls: input (coefficients), laws (non-default laws), the store (records).
    Called by: the facade (the step), candidates and the event protocol (map
    lookups, new links), removal (map lookups, links made again).

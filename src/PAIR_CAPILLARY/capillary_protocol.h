@@ -16,9 +16,14 @@
               ghost partners delivered the same way;
      commit   records, liquid and counters, and the ghosts' copies of the
               liquid and bridge counts of the atoms that changed.
-   Owns the message board, the ledgers and the round counters.
-   Calls: the store (records), links (map lookups, new links), the payment
-   rule.  Called by: the facade; the store's pack/unpack_reverse_comm call
+   The liquid of ruptures goes to each atom's film (its radius part); with
+   film volumes or migration in use, atom by atom in partner-ID order once
+   every rupture is known, and with 'migration bridges' partly into the
+   atom's surviving bridges (MIGRATE messages, one more delivery; issue 24).
+   Owns the message board, the ledgers, the round counters and this step's
+   rupture parts and migration flows.
+   Calls: the store (records), links (map lookups, new links, migrated
+   volumes), the payment rule, the liquid rules (capillary_liquid_rules.h).  Called by: the facade; the store's pack/unpack_reverse_comm call
    the board.
 ------------------------------------------------------------------------- */
 
