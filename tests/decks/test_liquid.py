@@ -163,6 +163,11 @@ class Chain(ct.DeckTest):
         br = read_bridges(os.path.join(wd, "ba.dump"))
         self.assertEqual(list(br), [(2, 3)])
         self.assertRel(br[(2, 3)][1], v23, 1e-15, "volume of 2-3 after migration")
+        # the migrated bridge got new constants: its force follows its new lambda
+        gap, fcap = br[(2, 3)][0], br[(2, 3)][2]
+        self.assertGreater(gap, 0.0)
+        self.assertRel(fcap, ct.cap_force(gap, 0.073, 0.0, v23, R[2], R[3]), 1e-12)
+        self.assertGreater(ct.rel(fcap, ct.cap_force(gap, 0.073, 0.0, V, R[2], R[3])), 1e-3)
         for got, want, what in zip(A[1:4], (a1, a2, a3), ("L1", "L2", "L3")):
             self.assertRel(got, want, 1e-15, what + " after the first rupture")
         self.assertEqual(B[0], 0.0)
