@@ -9,9 +9,14 @@
      - the initial distribution: every pair of wet atoms whose gap is at most
        d_rupt, found in cells of the bridge reach among the wet local and
        ghost atoms: O(wet atoms), never all pairs.
+   The volume and shares of each candidate follow its type pair's rule
+   (fixed V_b, or a fraction of the two films at the start of the step;
+   capillary_liquid_rules.h); a film bridge beyond the bound the ghost
+   cut-off was sized for is noted for the census's ERROR.
    Owns the largest radius and the smallest new-bridge volume of each type
-   (from init) and this step's candidates.
-   Calls: input (coefficients), the store (existing bridges).  Called by:
+   (from init), this step's candidates and the lowest-ID oversized one.
+   Calls: input (coefficients), the store (existing bridges), the liquid
+   rules.  Called by:
    the facade; the event protocol reads the candidates.
 ------------------------------------------------------------------------- */
 
@@ -19,6 +24,9 @@
 #define LMP_CAPILLARY_CANDIDATES_H
 
 #include "pointers.h"
+
+#include "capillary_coeffs.h"
+#include "capillary_liquid_rules.h"
 
 #include <vector>
 
@@ -43,8 +51,21 @@ class BridgeCandidates : protected Pointers {
   // touch: the parent's contact flags of list (FixNeighHistory::firstflag), or nullptr
   void on_contact(NeighList *list, int **touch);
   void initial();
-  void clear() { cand.clear(); }
+  void clear()
+  {
+    cand.clear();
+    oversize.lo = 0;
+  }
   const std::vector<Candidate> &list() const { return cand; }
+
+  // the lowest-ID film bridge of this step larger than its type pair's bound (lo = 0:
+  // none): the census stops the run on it
+  struct Oversize {
+    tagint lo, hi;
+    double v, bound;
+    int ti, tj;
+  };
+  Oversize oversize;
 
  private:
   const LiquidInput &input;
@@ -52,6 +73,7 @@ class BridgeCandidates : protected Pointers {
   int liquid_index;
   std::vector<double> vmin_type;    // smallest new-bridge volume of any wet pair of a type
   std::vector<Candidate> cand;
+  Capillary::BridgeShares shares(const Capillary::LiquidCoeff &, int i, int j);
 };
 
 }    // namespace LAMMPS_NS

@@ -3,9 +3,10 @@
 
    Bridge engine, unit "input": what the user asked for.
    Owns the pair_style settings of the liquid model (maxbridge, formation,
-   initial), the liquid coefficients of every type pair (one LiquidCoeff
-   each, mixed in mix()), the lookup of named liquids in the liquids file,
-   and every pair_coeff line for restart files.
+   initial, tally), the liquid coefficients of every type pair (one
+   LiquidCoeff each, with its volume and migration rules, mixed in mix()),
+   the lookup of named liquids in the liquids file, and every pair_coeff
+   line for restart files.
    Calls no other unit.  Called by the engine facade (parsing, mixing,
    restart); read by every other unit (coefficients, settings).
 ------------------------------------------------------------------------- */
@@ -30,7 +31,7 @@ class LiquidInput : protected Pointers {
 
   const std::string &style() const { return style_name; }
 
-  // ---- pair_style: maxbridge N, formation contact|none, initial yes|no ----
+  // ---- pair_style: maxbridge N, formation contact|none, initial yes|no, tally yes|no ----
   // consumes the keyword at arg[iarg] and returns 1, else returns 0; a keyword not given
   // keeps its value when pair_style is given again
   int settings_keyword(int narg, char **arg, int &iarg);
@@ -42,6 +43,13 @@ class LiquidInput : protected Pointers {
   // at the set-up of the next run even if made before ('initial yes' given again); never
   enum { INITIAL_ONCE = 0, INITIAL_NEXT = 1, INITIAL_NEVER = 2 };
   int initial_mode;
+  int tally;    // 1: the work of the capillary and lubrication forces is tallied
+
+  // which of the liquid rules some wet type pair uses (capillary_liquid_rules.h)
+  int any_film() const;
+  int any_migration() const;
+  // VOLUME_FILM pairs without a cap: the bound of their volume from the largest film
+  void set_film_bounds(double lmax);
 
   // ---- pair_coeff ----
   // parses and stores the liquid keywords; returns the other words (the two type

@@ -9,7 +9,10 @@
    (capillary_kernel.h), made once.  Per step, pass() finds the ruptures and
    the non-finite bridges and applies every other bridge force at once;
    finish() applies the forces that waited for the step's events and drops
-   the ruptured links.  single() and bridge_state() use the same kernel.
+   the ruptured links; links whose volume migration changed get new constants
+   there.  With 'tally yes' a second instance of the pass keeps each atom's
+   capillary and lubrication forces apart, and tally_work() adds the step's
+   work.  single() and bridge_state() use the same kernel.
    Calls: input (coefficients), laws (non-default laws), the store (records).
    Called by: the facade (the step), candidates and the event protocol (map
    lookups, new links), removal (map lookups, links made again).
@@ -42,6 +45,7 @@ class BridgeLinks : protected Pointers {
   void invalidate() { map_stamp = -1; }    // the map is made again before the next use
   void make_again() { dirty = 1; }         // the links are made again at the next step
   int recompute_constants;                 // fix adapt: radii may change every step
+  int tally;                               // the energy tallies are on (pair_style tally yes)
 
   // ---- between re-neighbourings ----
   // collective: after a re-neighbouring the ghosts' free liquid and bridge counts, the
@@ -64,11 +68,20 @@ class BridgeLinks : protected Pointers {
   // a new bridge of owned atom i to the image j of its partner: a link if this rank
   // evaluates it; its force is applied by finish()
   void add(int i, int j, double vb);
+  // the volume of a bridge of owned atom i changed (migration): its link gets new
+  // constants in finish(), so that the step's forces all use the volumes of its start
+  void volume_changed(int i);
   void finish();
+  // energy tallies: this step's bridge forces on each atom (cleared before the pass),
+  // and the work they did (after finish; collective with newton on)
+  void tally_clear();
+  void tally_work(int setup);
 
   // ---- outputs ----
   void single(int i, int j, double rsq, double &fforce, double *out) const;
   int bridge_state(int i, int m, double &gap, double &fc, double &fl) const;
+  // the same, and the viscous dissipation rate fl v_n (>= 0)
+  int bridge_state(int i, int m, double &gap, double &fc, double &fl, double &diss) const;
   double memory_usage() const;
 
  private:
@@ -96,6 +109,9 @@ class BridgeLinks : protected Pointers {
   std::vector<Rupture> rupt;
   std::vector<int> ruptured;      // indices of links that ruptured this step
   std::vector<int> deferred;      // links whose force waits for the events
+  std::vector<char> vflag;        // owned atoms whose bridge volumes changed this step
+  std::vector<int> vchanged;
+  void refresh_volumes();
 
   void build_map();
   void build_links();
@@ -105,8 +121,11 @@ class BridgeLinks : protected Pointers {
   // capillary and lubrication magnitudes of a link at separation (dx, dy, dz), r, with
   // the bridge counts of now (deferred and new links, single(), the bridge compute)
   void link_terms(const Link &l, double dx, double dy, double dz, double r, double &fc,
-                  double &fl) const;
+                  double &fl, double *vn = nullptr) const;
   void apply_link(const Link &l);
+  template <bool TALLY> void pass_links();
+  static void tally_force(double **ft, const Link &l, double cr, double lr, double dx,
+                          double dy, double dz);
   void tally_virial(const Link &l, double dx, double dy, double dz, double fx, double fy,
                     double fz);
 };
