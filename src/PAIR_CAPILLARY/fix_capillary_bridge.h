@@ -50,6 +50,14 @@ class FixCapillaryBridge : public Fix {
   int liquid_index;                       // index of d_liquid in atom->dvector (set by pair)
   double vremoved_local;                  // liquid of atoms removed on this rank (not global)
   double vadded_local;                    // liquid given to new atoms on this rank
+  // energy tallies (pair_style ... tally yes): the work of the capillary and lubrication
+  // forces on this rank's atoms so far (summed for output and restart), this step's
+  // bridge forces on each local and ghost atom and the last step's on each owned one
+  // (6 doubles each: capillary xyz, lubrication xyz; allocated only when on)
+  double wcap_local, wlub_local;
+  int tally;
+  double **ftally, **fprev;
+  void enable_tally(int on);
 
   int add_bridge(int i, tagint jtag, double v, double s);    // 0 if full
   int remove_bridge(int i, tagint jtag, double &v);          // 0 if absent
@@ -79,10 +87,11 @@ class FixCapillaryBridge : public Fix {
   int maxsize_restart() override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
-  int pack_reverse_comm_size(int, int) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double compute_vector(int) override;
+  // the outputs changed (bridge events, drainage, removal): compute_vector sums again
+  void invalidate_output() { vector_stamp = -1; }
   double memory_usage() override;
 
   // what the forward comm sends: free liquid and bridge count (2 doubles per ghost), the
@@ -95,20 +104,12 @@ class FixCapillaryBridge : public Fix {
   int comm_mode;
   std::vector<tagint> flag;    // per local and ghost atom, for COMM_FLAG
 
-  // this step's messages to the owners of ghost atoms (bridge ends, candidate bridges),
-  // delivered by a variable-size reverse comm: each message rides from the ghost copy it
-  // was posted on to the owner, through the intermediate ghosts of multi-hop swaps
-  enum { MSG_RUPTURE = 1, MSG_OFFER = 2, MSG_DECLARE = 3 };
-  struct Message {
-    int atom, kind;
-    tagint partner;
-    double v, share;
-  };
-  std::vector<Message> board;
-  void board_reset(int nall);
-  void board_post(int atom, int kind, tagint partner, double v, double share);
-  int board_first(int atom) const { return board_head[atom]; }
-  int board_next_of(int k) const { return board_link[k]; }
+  // the event protocol's message board (capillary_protocol.h), carried from ghost copies
+  // to owners by this fix's fixed-size reverse comm (comm_reverse doubles per atom); or,
+  // for the energy tallies, the bridge forces on ghost copies (6 doubles per atom)
+  class MessageBoard *board;
+  enum { REVERSE_BOARD, REVERSE_TALLY };
+  int comm_rmode;
 
   // bytes this rank packed for the liquid model's communication since the run started
   // (neighbour comms, self copies of periodic images included, and the payloads of its
@@ -121,7 +122,10 @@ class FixCapillaryBridge : public Fix {
   int *leaving;           // 1 between pack_exchange() and the copy that closes the slot
   int nmax_grown;         // size of the per-atom arrays
   bool outside_box(int i) const;
-  std::vector<int> board_head, board_link, board_touched;
+  // compute_vector: the reduced values of this step, one reduction for all elements
+  // during a run (outside a run every call sums again: set may have changed d_liquid)
+  double vector_cache[15];
+  bigint vector_stamp;
   std::vector<char> changed;
   std::vector<int> changed_list;
 };

@@ -1,0 +1,148 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   CAPILLARY: wet granular contacts for LAMMPS.
+
+   Bridge engine, unit "event protocol": this step's ruptures and candidate
+   bridges decided the same way for any number of ranks and any domain
+   decomposition, with neighbour communication only (doc/design.md).
+     post     a rupture or a candidate whose other atom is a ghost becomes a
+              message on that ghost copy (the message board);
+     deliver  the board travels to the owners by the bridge store's
+              fixed-size reverse comm: each swap carries what fits in its
+              capacity, a sparse list of messages, and the comm is repeated
+              while anything is left over.  The same code under comm_style
+              brick and tiled (neither needs a variable-size comm);
+     rounds   each owned atom's ledger (its candidates in partner-ID order)
+              and the payment rule of capillary_events.h, its declarations to
+              ghost partners delivered the same way;
+     commit   records, liquid and counters, and the ghosts' copies of the
+              liquid and bridge counts of the atoms that changed.
+   The liquid of ruptures goes to each atom's film (its radius part); with
+   film volumes or migration in use, atom by atom in partner-ID order once
+   every rupture is known, and with 'migration bridges' partly into the
+   atom's surviving bridges (MIGRATE messages, one more delivery; issue 24).
+   Owns the message board, the ledgers, the round counters and this step's
+   rupture parts and migration flows.
+   Calls: the store (records), links (map lookups, new links, migrated
+   volumes), the payment rule, the liquid rules (capillary_liquid_rules.h).  Called by: the facade; the store's pack/unpack_reverse_comm call
+   the board.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_CAPILLARY_PROTOCOL_H
+#define LMP_CAPILLARY_PROTOCOL_H
+
+#include "pointers.h"
+
+#include "capillary_candidates.h"
+#include "capillary_events.h"
+#include "capillary_links.h"
+
+#include <utility>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixCapillaryBridge;
+class LiquidInput;
+
+// messages to the owners of ghost atoms, chained per atom, reset in O(messages)
+class MessageBoard {
+ public:
+  // RUPTURE: v = the poster's radius, share = its type; OFFER: volume and share of a
+  // candidate; DECLARE: v = can pay; MIGRATE: v = the liquid the poster sends into
+  // their bridge, share = the poster's type
+  enum { RUPTURE = 1, OFFER = 2, DECLARE = 3, MIGRATE = 4, KINDS = 8 };
+  struct Message {
+    int atom, kind;
+    tagint partner;
+    double v, share;
+  };
+  // doubles per atom of a swap that the store's reverse comm may carry (its
+  // comm_reverse): as many as the force reverse comm of atom_style sphere (3 forces and
+  // 3 torques), so no communication buffer grows for it; a message takes 4
+  static constexpr int SLOT = 6;
+  void reset(int nall);
+  void post(int atom, int kind, tagint partner, double v, double share);
+  const std::vector<Message> &messages() const { return msgs; }
+  // the store's reverse comm: the unsent messages of ghosts first..first+n-1 that fit
+  // in SLOT * n doubles (count, then 4 doubles each); n = 0 packs nothing
+  int pack(int n, int first, double *buf);
+  void unpack(int n, const int *list, const double *buf);
+  bigint pending(int nlocal) const;    // messages on ghosts not yet sent
+
+ private:
+  std::vector<Message> msgs;
+  std::vector<char> sent;
+  std::vector<int> head, link, touched;
+};
+
+class EventProtocol : protected Pointers {
+ public:
+  EventProtocol(LAMMPS *, const LiquidInput &, BridgeLinks &);
+  void attach(FixCapillaryBridge *store, int liquid_index);
+  MessageBoard board;
+
+  // the per-step reduction: are there ruptures or candidates anywhere, partners missing,
+  // non-finite bridges (an ERROR naming the lowest-ID one)?  The flags are 0/1, and 2 for
+  // ruptures of a 'migration bridges' pair (migrate: the migration step runs) and for a
+  // film bridge beyond what the ghost cut-off was sized for (an ERROR).  Collective.
+  struct Census {
+    int events, missing, migrate;
+  };
+  Census census(int rupt_flag, int cand_flag, int missing,
+                const std::pair<tagint, tagint> &nonfinite,
+                const BridgeCandidates::Oversize &oversize);
+  // decides this step's events (initial: the initial distribution, no round limit;
+  // migrate: some rupture anywhere sends liquid to other bridges).  Collective; only on
+  // steps with events anywhere.
+  void resolve(const std::vector<BridgeLinks::Rupture> &rupt,
+               const std::vector<BridgeCandidates::Candidate> &cand, int initial,
+               int migrate = 0);
+  int max_rounds;    // the most rounds a step has needed
+  static constexpr int MAX_ROUNDS = 32;
+  // film volumes or migration in use: the liquid of ruptures is credited atom by atom
+  // in partner-ID order (the same bits on any decomposition); otherwise at once, as
+  // found (the order of the study's model, unchanged)
+  void set_canonical(int on) { canonical = on; }
+
+ private:
+  const LiquidInput &input;
+  BridgeLinks &links;
+  FixCapillaryBridge *fixb;
+  int liquid_index;
+  int rounds_warned;
+  std::vector<Capillary::LedgerEntry<tagint>> ledger;    // this step's, of owned atoms
+  // this step's ruptures of owned atoms whose liquid is credited in partner-ID order
+  // (with film volumes or migration: the same bits on any decomposition)
+  struct Outflow {
+    int a;
+    tagint partner;
+    double h, c;    // the atom's part of the bridge, the fraction sent to other bridges
+    bool operator<(const Outflow &o) const
+    {
+      return a < o.a || (a == o.a && partner < o.partner);
+    }
+  };
+  std::vector<Outflow> outflow;
+  // liquid sent into a surviving bridge of owned atom a: by a (own) and its partner
+  struct Inflow {
+    int a;
+    tagint partner;
+    int ptype;
+    double own, theirs;
+    bool operator<(const Inflow &o) const
+    {
+      return a < o.a || (a == o.a && partner < o.partner);
+    }
+  };
+  std::vector<Inflow> inflow;
+  int canonical;    // credit ruptures through outflow (film volumes or migration in use)
+  void credit_outflow(int migrate);
+  void migrate_liquid();
+  // carries the board to the owners; vals[0..n) are summed over the ranks in the same
+  // reduction that says whether everything arrived
+  void deliver(bigint *vals, int n);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
