@@ -42,3 +42,13 @@ shear_piece() {
        END {print out}' "$d/log.lammps"
 }
 
+
+# breakdown LOG: LAMMPS's timing breakdown of the longest run in LOG, "%total" of Pair,
+# Neigh, Comm, Modify, Other and the CPU use, one line
+breakdown() {
+  awk '/^Loop time/ {n=$9; rec=""; cpu=""}
+       /% CPU use/ {cpu=$1}
+       /^(Pair|Neigh|Comm|Modify|Other) *\|/ {rec=rec sprintf(" %5.1f", $NF)}
+       /^Other *\|/ && n >= best {best=n; out=rec "  CPU " cpu}
+       END {print out}' "$1"
+}
