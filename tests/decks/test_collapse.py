@@ -1,0 +1,98 @@
+"""tools/collapse.py without LAMMPS: the study's laws at the point the issue quotes, the
+pairing of points by scene and nominal xi*I, the fitted alpha of synthetic rates built with
+a known alpha, and the verdict of a pair that collapses and of one that does not."""
+import math
+import os
+import sys
+import unittest
+
+SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(SRC, "tools"))
+import collapse  # noqa: E402
+
+
+def row(name, I, xi, Kg, Kb, size="paper", formation="none", perturb=0, rel=0.05):
+    """A finished point as analyse_dir makes it, rates given, relative errors rel."""
+    r = {"name": name, "size": size, "formation": formation, "kn": 1e5, "perturb": perturb,
+         "I_target": I, "gamma_s": xi * 0.0534760609, "I": I, "I_nominal": I, "xi": xi}
+    for m, y in (("g", Kg), ("b", Kb), ("e", 0.0)):
+        r[f"K{m}"] = r[f"K{m}_nominal"] = y
+        r[f"K{m}_err"] = r[f"K{m}_nominal_err"] = rel * y
+    r["_rel"] = {m + s: rel for m in "gbe" for s in ("", "_nominal")}
+    return r
+
+
+class StudyLaws(unittest.TestCase):
+    def test_issue_point(self):
+        # issue 22 quotes the laws at p1 (I = 0.0365, xi = 1.87): 0.0069, 0.017, 0.005
+        I, xi = 0.0365, 1.87
+        self.assertAlmostEqual(collapse.study_law("g", I, xi), 6.5e-4 * (xi * I) ** -0.88, places=12)
+        self.assertAlmostEqual(collapse.study_law("g", I, xi), 0.0069, delta=0.0001)
+        self.assertAlmostEqual(collapse.study_law("b", I, xi), 0.017, delta=0.0005)
+        self.assertAlmostEqual(collapse.study_law("e", I, xi), 0.005, delta=0.0005)
+
+    def test_erosion_threshold(self):
+        # below I^(1/4)/xi = 0.052 the study's erosion rate is 0, above it positive
+        xi = 8.0
+        I_c = (0.052 * xi) ** 4
+        self.assertEqual(collapse.study_law("e", 0.9 * I_c, xi), 0.0)
+        self.assertGreater(collapse.study_law("e", 1.1 * I_c, xi), 0.0)
+
+
+class Pairs(unittest.TestCase):
+    def test_pairing(self):
+        rows = [row("a1", 0.005, 4, 1, 1), row("a2", 0.02, 1, 1, 1),
+                row("ra1", 0.005, 4, 1, 1, size="reduced"), row("ra2", 0.02, 1, 1, 1, size="reduced"),
+                row("a2s2", 0.02, 1, 1, 1, perturb=2), row("fa1", 0.005, 4, 1, 1, formation="contact"),
+                row("b1", 0.01, 8, 1, 1)]
+        got = sorted((lo["name"], hi["name"]) for lo, hi in collapse.pairs_of(rows))
+        # same scene and xi*I only; the realisation and the other formation are not paired;
+        # the low-I run comes first
+        self.assertEqual(got, [("a1", "a2"), ("ra1", "ra2")])
+
+    def test_points_file_meta(self):
+        p = collapse.point_meta("fa1 -var size paper -var I_target 0.005 -var gamma_s 0.2139 "
+                                "-var kn 1e5 -var formation contact -var perturb 3 -var out fa1")
+        self.assertEqual((p["size"], p["formation"], p["kn"], p["perturb"]), ("paper", "contact", 1e5, 3))
+        q = collapse.point_meta("ra1 -var I_target 0.005 -var gamma_s 0.2 -var out ra1")
+        self.assertEqual((q["size"], q["formation"], q["perturb"]), ("reduced", "contact", 0))
+
+
+class AlphaAndVerdict(unittest.TestCase):
+    def synthetic(self, alpha, n, A=1e-3):
+        rows = []
+        for k, (I, xi) in enumerate([(0.005, 1), (0.02, 1), (0.08, 1), (0.005, 4), (0.02, 4),
+                                     (0.01, 8), (0.04, 8), (0.15, 2)]):
+            y = A * (I ** alpha * xi) ** n
+            rows.append(row(f"p{k}", I, xi, y, y))
+        return rows
+
+    def test_alpha_recovered(self):
+        for alpha in (1.0, 0.5, 1.6):
+            f = collapse.fit_alpha(self.synthetic(alpha, -0.7), "g")
+            self.assertAlmostEqual(f["alpha"], alpha, places=9)
+            self.assertAlmostEqual(f["n"], -0.7, places=9)
+
+    def test_verdict(self):
+        # alpha = 1: the pair at equal xi*I has equal rates, residual 0
+        lo, hi = row("a1", 0.005, 4, 0.1, 0.2), row("a2", 0.02, 1, 0.1, 0.2)
+        r, e, z = collapse.pair_verdict(lo, hi, "g", -0.8)
+        self.assertAlmostEqual(r, 0.0, places=12)
+        self.assertAlmostEqual(e, math.hypot(0.05, 0.05), places=12)
+        # rates 30 % apart with 5 % errors: 0.26 / 0.071 = 3.7 sigma, not collapsed
+        hi2 = row("a2", 0.02, 1, 0.1 / 1.3, 0.2)
+        r, e, z = collapse.pair_verdict(lo, hi2, "g", -0.8)
+        self.assertAlmostEqual(r, math.log(1.3), places=12)
+        self.assertGreater(z, 2.0)
+        # a measured xi*I that differs: the residual moves the rate along the power law
+        lo3 = dict(lo, I=0.004)
+        y3 = 0.1 * (0.004 * 4 / (0.02 * 1)) ** -0.8
+        lo3["Kg"] = y3
+        r, _, _ = collapse.pair_verdict(lo3, hi, "g", -0.8)
+        self.assertAlmostEqual(r, 0.0, places=12)
+        # a rate of 0 (no erosion) has no verdict
+        self.assertIsNone(collapse.pair_verdict(lo, hi, "e", 1.0))
+
+
+if __name__ == "__main__":
+    unittest.main()

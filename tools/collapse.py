@@ -1,0 +1,400 @@
+"""The direct test of the study's collapse on xi*I (issue 22): pairs of runs at equal xi*I
+whose I differ by 4x or more.  If alpha = 1 (SPEC 7: K_g t_i and K_b t_i are functions of
+xi*I only), both runs of a pair give the same K t_i within their scatter.
+
+For each finished point of DIR/points.txt (tools/run-sweep.sh), the rates of
+agg_analysis.analyse (steady from strain 1, M_b and M_g in the readings chosen, I and t_i
+at the shear rate measured at the agglomerate's height unless --gdot says otherwise)
+beside the study's fitted laws at that point (the numbers quoted in issue 22):
+
+    K_g t_i = 6.5e-4 (xi I)^-0.88,  K_b t_i = 3.0e-3 (xi I)^-0.65,
+    K_e t_i = 4.5e-2 ((I^(1/4)/xi)^1.4 - 0.052^1.4)   (0 below the threshold)
+
+Pairs: points of the same scene (size, bridge formation, k_n, no perturbation) whose
+nominal xi*I agree to 1 %.  The verdict of a pair on mode m compares the two rates after
+moving the second to the first's xi*I along a power law of exponent n (the fit of all
+points of that scene, or the study's if they are too few): with the nominal rates the two
+xi*I are equal by design and n plays no part.  The residual
+
+    r = ln y1 - ln y2 - n (ln X1 - ln X2)
+
+has the error sqrt(s1^2 + s2^2), s the relative error of each rate: its slope error and
+the realisation scatter (the relative sd of K t_i over the realisations of DIR when it has
+two or more, else the fixed-time sweep's scatter model, --scatter fits.json).  |r| / error
+below 2: the pair collapses.
+
+alpha fitted from the points of one scene: ln y = c0 + c_I ln I + c_xi ln xi by weighted
+least squares, alpha = beta c_I / c_xi (beta = +1 for g and b, -1 for e, eroding points
+only for e), its error by propagation of the fit's covariance.
+
+    /usr/bin/python3 tools/collapse.py DIR [--gdot agg|central|whole|nominal] [--scatter FITS]
+writes DIR/results/collapse.md, collapse.json, curves.png (M against strain, the study's
+figures 3 and 4) and pairs.png.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import agg_analysis  # noqa: E402
+import shear_rate  # noqa: E402
+
+MODES = ("g", "b", "e")
+BETA = {"g": 1.0, "b": 1.0, "e": -1.0}
+# the study's laws as quoted in issue 22 (SPEC 7 gives their form)
+STUDY = {"g": (6.5e-4, -0.88), "b": (3.0e-3, -0.65), "e": (4.5e-2, 1.4, 0.052)}
+PAIR_TOL = 0.01
+
+
+def study_law(m, I, xi):
+    """The study's fitted K_m t_i at (I, xi)."""
+    if m == "e":
+        A, n, X0 = STUDY["e"]
+        X = I ** 0.25 / xi
+        return A * max(X ** n - X0 ** n, 0.0)
+    A, n = STUDY[m]
+    return A * (xi * I) ** n
+
+
+def point_meta(spec):
+    """Scene of a points.txt line: {'name', 'size', 'formation', 'kn', 'perturb', vars}."""
+    w = spec.split()
+    v = {w[k + 1]: w[k + 2] for k in range(1, len(w) - 2) if w[k] == "-var"}
+    return {"name": w[0], "size": v.get("size", "reduced"), "formation": v.get("formation", "contact"),
+            "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0")),
+            "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]), "vars": v}
+
+
+def scene_key(p):
+    return (p["size"], p["formation"], p["kn"])
+
+
+def scene_label(key):
+    size, form, kn = key
+    return f"{size}, formation {form}, k_n {kn:g}"
+
+
+def read_points(d):
+    with open(os.path.join(d, "points.txt")) as f:
+        return [point_meta(x) for x in f.read().splitlines() if x.strip() and not x.startswith("#")]
+
+
+def finished(d, p):
+    run = os.path.join(d, p["name"])
+    return os.path.isfile(os.path.join(run, "done")) and (
+        os.path.isfile(os.path.join(run, "series.dat.gz")) or os.path.isfile(os.path.join(run, "series.dat")))
+
+
+def analyse_point(d, p, start=1.0):
+    r = agg_analysis.analyse(os.path.join(d, p["name"]), start=start)
+    row = dict(p)
+    row.pop("vars")
+    row.update({"I": r["I"], "xi": r["xi"], "I_nominal": r.get("I_nominal", r["I"]),
+                "gdot_ratio": r.get("gdot_ratio", 1.0), "gdot_reading": r.get("gdot_reading", "nominal"),
+                "strain_end": r["strain_end"], "start": r["start"], "bonds0": r["bonds0"],
+                "wet0": r["wet0"], "Me_end": float(r["series"]["Me"][-1]),
+                "Mb_reading": r["mb_reading"], "Mg_reading": r["mg_reading"]})
+    for m in MODES:
+        f = r[f"K_{m}_ti"]
+        row[f"K{m}"], row[f"K{m}_err"] = float(f.slope), float(f.slope_err)
+        fn = r.get(f"K_{m}_ti_nominal", f)
+        row[f"K{m}_nominal"] = float(fn.slope)
+        row[f"K{m}_nominal_err"] = float(getattr(fn, "slope_err", f.slope_err))
+        row[f"law_{m}"] = study_law(m, row["I"], row["xi"])
+        row[f"law_{m}_nominal"] = study_law(m, row["I_nominal"], row["xi"])
+    s = r["series"]
+    row["curve"] = {"strain": s["strain_now"].tolist(), "Mg": s["Mg"].tolist(),
+                    "Mb": s["Mb"].tolist(), "Me": s["Me"].tolist()}
+    return row
+
+
+def realisation_scatter(rows):
+    """Relative sd of K_m t_i over the runs that differ only by -var perturb, per scene:
+    {scene: {m: (rel_sd, n_runs)}}."""
+    groups = {}
+    for r in rows:
+        groups.setdefault((scene_key(r), r["I_target"], r["gamma_s"]), []).append(r)
+    out = {}
+    for (key, _, _), g in groups.items():
+        if len({r["perturb"] for r in g}) < 2:
+            continue
+        for m in MODES:
+            y = np.array([r[f"K{m}"] for r in g])
+            if np.all(y > 0):
+                out.setdefault(key, {})[m] = (float(np.std(y, ddof=1) / np.mean(y)), len(y))
+    return out
+
+
+def rel_err(r, m, scatter, model, suffix=""):
+    """Relative error of one run's K t_i: its slope error and the realisation scatter."""
+    y, e = r[f"K{m}{suffix}"], r[f"K{m}{suffix}_err"] if f"K{m}{suffix}_err" in r else r[f"K{m}_err"]
+    if y <= 0:
+        return math.nan
+    sc = scatter.get(scene_key(r), {}).get(m)
+    if sc:
+        s = sc[0]
+    elif model:
+        a, rr = model[m]
+        s = math.hypot(a, rr * y) / y
+    else:
+        s = 0.0
+    return math.hypot(e / y, s)
+
+
+def fit_alpha(rows, m, suffix=""):
+    """alpha_m and the power-law exponent n from ln y = c0 + c_I ln I + c_xi ln xi (weighted
+    by the relative errors, with the runs' own slope errors): {'alpha', 'alpha_err', 'n',
+    'n_err', 'npoints'} or None when fewer than 4 points have a positive rate or the
+    points span one xi or one I only."""
+    use = [r for r in rows if r[f"K{m}{suffix}"] > 0]
+    if len(use) < 4:
+        return None
+    I = np.array([r["I" if suffix == "" else "I_nominal"] for r in use])
+    xi = np.array([r["xi"] for r in use])
+    y = np.array([r[f"K{m}{suffix}"] for r in use])
+    s = np.array([max(r.get("_rel", {}).get(m + suffix, 0.0), 1e-3) for r in use])
+    A = np.vstack([np.ones(len(y)), np.log(I), np.log(xi)]).T
+    if np.linalg.matrix_rank(A) < 3:
+        return None
+    W = np.diag(1.0 / s ** 2)
+    cov = np.linalg.inv(A.T @ W @ A)
+    c = cov @ A.T @ W @ np.log(y)
+    res = np.log(y) - A @ c
+    dof = max(len(y) - 3, 1)
+    chi2 = float(res @ W @ res) / dof
+    cov = cov * max(chi2, 1.0)          # errors of the runs may be underestimated
+    cI, cx = c[1], c[2]
+    alpha = BETA[m] * cI / cx
+    # d alpha = beta (dcI / cx - cI dcx / cx^2)
+    g = np.array([0.0, BETA[m] / cx, -BETA[m] * cI / cx ** 2])
+    return {"alpha": float(alpha), "alpha_err": float(math.sqrt(g @ cov @ g)),
+            "n": float(BETA[m] * cx), "n_err": float(math.sqrt(cov[2, 2])), "npoints": len(y),
+            "chi2_red": chi2}
+
+
+def pairs_of(rows):
+    """Pairs (low I, high I) of one scene at equal nominal xi*I (perturb 0 only)."""
+    base = sorted((r for r in rows if r["perturb"] == 0), key=lambda r: r["name"])
+    out = []
+    for i, p in enumerate(base):
+        for q in base[i + 1:]:
+            if scene_key(p) != scene_key(q):
+                continue
+            xp, xq = p["gamma_s"] * p["I_target"], q["gamma_s"] * q["I_target"]
+            if abs(xp - xq) <= PAIR_TOL * xp:
+                lo, hi = sorted((p, q), key=lambda r: r["I_target"])
+                out.append((lo, hi))
+    return out
+
+
+def pair_verdict(lo, hi, m, n, suffix=""):
+    """(residual, error, |r|/error) of the pair on mode m, or None when a rate is 0 or negative."""
+    y1, y2 = lo[f"K{m}{suffix}"], hi[f"K{m}{suffix}"]
+    if y1 <= 0 or y2 <= 0:
+        return None
+    Ik = "I" if suffix == "" else "I_nominal"
+    X1, X2 = lo["xi"] * lo[Ik], hi["xi"] * hi[Ik]
+    if m == "e":
+        X1, X2 = lo[Ik] ** 0.25 / lo["xi"], hi[Ik] ** 0.25 / hi["xi"]
+    r = math.log(y1) - math.log(y2) - n * (math.log(X1) - math.log(X2))
+    e = math.hypot(lo["_rel"][m + suffix], hi["_rel"][m + suffix])
+    return r, e, abs(r) / e if e > 0 else math.inf
+
+
+def fmt(y, e=None):
+    if not math.isfinite(y):
+        return "–"
+    if e is None or not math.isfinite(e):
+        return f"{y:.3g}"
+    return f"{y:.3g} ± {e:.1g}"
+
+
+def analyse_dir(d, scatter_model=None, start=1.0):
+    pts = read_points(d)
+    rows = [analyse_point(d, p, start) for p in pts if finished(d, p)]
+    scatter = realisation_scatter(rows)
+    for r in rows:
+        r["_rel"] = {m + sfx: rel_err(r, m, scatter, scatter_model, sfx) for m in MODES
+                     for sfx in ("", "_nominal")}
+    scenes = sorted({scene_key(r) for r in rows})
+    fits = {}
+    for key in scenes:
+        sr = [r for r in rows if scene_key(r) == key]
+        for m in MODES:
+            for sfx in ("", "_nominal"):
+                use = [r for r in sr if m != "e" or r[f"K{m}{sfx}"] > 0]
+                fits[(key, m + sfx)] = fit_alpha(use, m, sfx)
+    verdicts = []
+    for lo, hi in pairs_of(rows):
+        v = {"scene": scene_label(scene_key(lo)), "lo": lo["name"], "hi": hi["name"]}
+        for m in MODES:
+            for sfx in ("", "_nominal"):
+                f = fits.get((scene_key(lo), m + sfx))
+                n = f["n"] if f and f["npoints"] >= 5 else (STUDY[m][1] if m != "e" else 0.0)
+                v[m + sfx] = pair_verdict(lo, hi, m, n, sfx)
+                v["n_" + m + sfx] = n
+        verdicts.append(v)
+    return rows, scatter, fits, verdicts, scenes
+
+
+def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
+    L = ["# The collapse test on ξ·I (issue 22)", "",
+         f"Written by `tools/collapse.py`. Rates are slopes from strain {rows[0]['start'] if rows else 1:.3g} "
+         f"to each run's end; M_b read as '{rows[0]['Mb_reading'] if rows else '?'}', "
+         f"M_g with '{rows[0]['Mg_reading'] if rows else '?'}'; I and t_i at the shear rate "
+         f"'{gdot}' (tools/shear_rate.py), the nominal v/h values in brackets. "
+         "The study's law is evaluated at each run's own I and ξ.", ""]
+    L += ["## Point by point", "",
+          "| run | scene | I [nominal] | ξ | K_g t_i | law | ratio | K_b t_i | law | ratio | K_e t_i | law | ratio | M_e end |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        c = [r["name"], scene_label(scene_key(r)), f"{r['I']:.3g} [{r['I_nominal']:.3g}]", f"{r['xi']:.3g}"]
+        for m in MODES:
+            y, law = r[f"K{m}"], r[f"law_{m}"]
+            c += [fmt(y, y * r["_rel"][m] if math.isfinite(r["_rel"][m]) else r[f"K{m}_err"]),
+                  fmt(law), fmt(y / law) if law > 0 else "–"]
+        c.append(f"{r['Me_end']:.3f}")
+        L.append("| " + " | ".join(c) + " |")
+    L += ["", "Errors: slope error and realisation scatter, in quadrature. Realisation scatter: "
+          + ("; ".join(f"{scene_label(k)}: " + ", ".join(f"K_{m} {v[0]*100:.0f} % ({v[1]} runs)"
+                                                         for m, v in s.items()) for k, s in scatter.items())
+             if scatter else ("the fixed-time sweep's model (reduced scene, --scatter)" if have_model
+                              else "none measured (slope errors only)")), ""]
+    L += ["## The pairs at equal ξ·I", "",
+          "r = ln y_low − ln y_high − n (ln X_low − ln X_high): 0 if the pair collapses; "
+          "|r|/σ < 2 counts as collapsed. n: this scene's fitted exponent (5 points or more), "
+          "else the study's.", "",
+          "| pair | scene | mode | measured γ̇: r ± σ (n) | verdict | nominal: r ± σ | verdict |",
+          "|---|---|---|---|---|---|---|"]
+    for v in verdicts:
+        for m in MODES:
+            cells = [f"{v['lo']} / {v['hi']}", v["scene"], m]
+            for sfx in ("", "_nominal"):
+                x = v[m + sfx]
+                if x is None:
+                    cells += ["a rate ≤ 0", "–"]
+                    continue
+                r, e, z = x
+                cells.append(f"{r:+.2f} ± {e:.2f}" + (f" (n {v['n_' + m + sfx]:.2f})" if sfx == "" else ""))
+                cells.append(("collapses" if z < 2 else "does not") + f" ({z:.1f} σ)")
+            L.append("| " + " | ".join(cells) + " |")
+    L += ["", "## α fitted per scene", "",
+          "ln K t_i = c0 + c_I ln I + c_ξ ln ξ, α = β c_I / c_ξ (β = +1 for g, b; −1 for e, eroding runs "
+          "only); the study: α_g = α_b = 1, α_e = 1/4.", "",
+          "| scene | mode | α (measured γ̇) | n | α (nominal) | points |", "|---|---|---|---|---|---|"]
+    for key in scenes:
+        for m in MODES:
+            f, fnom = fits.get((key, m)), fits.get((key, m + "_nominal"))
+            if f is None and fnom is None:
+                L.append(f"| {scene_label(key)} | {m} | too few points | | | |")
+                continue
+            L.append(f"| {scene_label(key)} | {m} | " + (fmt(f["alpha"], f["alpha_err"]) if f else "–")
+                     + " | " + (fmt(f["n"], f["n_err"]) if f else "–") + " | "
+                     + (fmt(fnom["alpha"], fnom["alpha_err"]) if fnom else "–") + " | "
+                     + str(f["npoints"] if f else fnom["npoints"]) + " |")
+    with open(os.path.join(d, "results", "collapse.md"), "w") as fh:
+        fh.write("\n".join(L) + "\n")
+
+
+def plot_curves(d, rows):
+    """M_g, M_b and M_e against strain for every run (the study's figures 3 and 4), one
+    panel row per scene."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    scenes = sorted({scene_key(r) for r in rows})
+    fig, axes = plt.subplots(len(scenes), 3, figsize=(14, 3.6 * len(scenes)), squeeze=False)
+    for i, key in enumerate(scenes):
+        sr = sorted((r for r in rows if scene_key(r) == key), key=lambda r: r["xi"] * r["I_target"])
+        cols = plt.cm.viridis(np.linspace(0, 0.9, max(len(sr), 1)))
+        for j, (k, lab) in enumerate((("Mg", r"elongation $M_g$"), ("Mb", r"breakage $M_b$"),
+                                      ("Me", r"erosion $M_e$"))):
+            ax = axes[i][j]
+            for c, r in zip(cols, sr):
+                ax.plot(r["curve"]["strain"], r["curve"][k], color=c, lw=1.2,
+                        ls="-" if r["perturb"] == 0 else ":",
+                        label=f"{r['name']}: I = {r['I_target']:g}, ξ = {r['xi']:.1f}")
+            ax.set_xscale("log")
+            ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
+            ax.set_ylabel(lab + " (–)")
+            ax.set_title(scene_label(key), fontsize=9)
+        axes[i][0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "results", "curves.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_pairs(d, rows, verdicts):
+    """K_g t_i and K_b t_i against xi*I (measured shear rate), pairs joined, with the
+    study's laws."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+    scenes = sorted({scene_key(r) for r in rows})
+    marks = "osD^v"
+    byname = {r["name"]: r for r in rows}
+    for ax, m, lab in ((axes[0], "g", "elongation"), (axes[1], "b", "breakage")):
+        for k, key in enumerate(scenes):
+            sr = [r for r in rows if scene_key(r) == key and r[f"K{m}"] > 0]
+            X = np.array([r["xi"] * r["I"] for r in sr])
+            y = np.array([r[f"K{m}"] for r in sr])
+            e = np.array([r[f"K{m}"] * r["_rel"][m] for r in sr])
+            ax.errorbar(X, y, yerr=np.minimum(e, 0.95 * y), fmt=marks[k % len(marks)], ms=5, capsize=2,
+                        label=scene_label(key))
+        for v in verdicts:
+            a, b = byname[v["lo"]], byname[v["hi"]]
+            if a[f"K{m}"] > 0 and b[f"K{m}"] > 0:
+                ax.plot([a["xi"] * a["I"], b["xi"] * b["I"]], [a[f"K{m}"], b[f"K{m}"]], "k-", lw=0.7)
+        xs = np.geomspace(5e-3, 1.0, 100)
+        A, n = STUDY[m]
+        ax.plot(xs, A * xs ** n, "k--", lw=1, label=f"the study: {A:g} (ξI)^{n}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"$\xi\, I$ (I at the measured shear rate)")
+        ax.set_ylabel(rf"$K_{m}\, t_i$ (–), {lab}")
+        ax.legend(fontsize=7)
+    axes[0].set_title("pairs at equal nominal ξI joined by a line", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "results", "pairs.png"), dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("dir")
+    ap.add_argument("--scatter", default=None,
+                    help="fits.json of fixed_time.py: its realisation scatter model, used when DIR "
+                         "has no realisations of its own")
+    ap.add_argument("--start", type=float, default=1.0, help="strain where the rate fits start")
+    agg_analysis.add_reading_options(ap)
+    a = ap.parse_args(argv)
+    agg_analysis.set_readings(a)
+    model = None
+    if a.scatter:
+        with open(a.scatter) as f:
+            w = json.load(f)["whole"]
+        model = {m: (w["scatter_abs"][m], w["scatter_rel"][m]) for m in MODES}
+    rows, scatter, fits, verdicts, scenes = analyse_dir(a.dir, model, a.start)
+    if not rows:
+        print("collapse: no finished point in", a.dir)
+        return 1
+    os.makedirs(os.path.join(a.dir, "results"), exist_ok=True)
+    write_markdown(a.dir, rows, scatter, fits, verdicts, scenes, agg_analysis.GDOT, model is not None)
+    plot_curves(a.dir, rows)
+    plot_pairs(a.dir, rows, verdicts)
+    out = {"rows": [{k: v for k, v in r.items() if k != "curve"} for r in rows],
+           "pairs": verdicts,
+           "fits": {f"{scene_label(k)} {m}": f for (k, m), f in fits.items()}}
+    with open(os.path.join(a.dir, "results", "collapse.json"), "w") as f:
+        json.dump(out, f, indent=1, default=str)
+    print(open(os.path.join(a.dir, "results", "collapse.md")).read())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
