@@ -87,6 +87,20 @@ def run_cloud(nprocs=1, workdir=None, **kw):
                   extra_files={"cloud.data": cloud_data(a)})
 
 
+def restart_deck(restart, extra=""):
+    """The cloud deck's settings after read_restart (the styles and coefficients come from
+    the restart file); `extra`: more lines, e.g. a compute."""
+    return ct.header() + f"""
+read_restart {restart}
+comm_modify vel yes
+fix liq all property/atom d_liquid ghost yes
+neighbor {0.4 * DMIN} bin
+neigh_modify every 1 delay 0 check yes
+timestep 5e-7
+fix nve all nve/sphere
+""" + extra
+
+
 STATS = ('variable nb equal f_CAPILLARY_BRIDGES[1]\n'
          'variable vbr equal f_CAPILLARY_BRIDGES[2]\n'
          'variable free equal f_CAPILLARY_BRIDGES[3]\n'
@@ -242,15 +256,8 @@ run 4000
         out_a, wa = run_cloud(body=STATS + f"run {n}\nrun 0\n" + dump.replace("final", "half") +
                               f"run {m}\n" + dump + pr)
         out_b1, wb = run_cloud(body=STATS + f"run {n}\nwrite_restart half.restart\n" + pr)
-        deck2 = ct.header() + f"""
-read_restart half.restart
-comm_modify vel yes
-fix liq all property/atom d_liquid ghost yes
-neighbor {0.4*DMIN} bin
-neigh_modify every 1 delay 0 check yes
-timestep 5e-7
-fix nve all nve/sphere
-""" + STATS + "run 0\n" + dump.replace("final", "half") + f"run {m}\n" + dump + pr
+        deck2 = (restart_deck("half.restart") + STATS + "run 0\n" + dump.replace("final", "half")
+                 + f"run {m}\n" + dump + pr)
         out_b, _ = ct.run(deck2, workdir=wb)
         self.assertIn("fix style: CAPILLARY/BRIDGE", out_b, "bridge state not restored")
         s_half = ct.values(out_b1, "s")[0]

@@ -91,15 +91,7 @@ class Formation(ct.DeckTest):
                                    "formation none"))
         first, wd = run(with_keywords(tc.cloud(body=tc.STATS + f"run {n}\nwrite_restart h.restart\n"
                                                + pr), "formation none"))
-        deck2 = ct.header() + f"""
-read_restart h.restart
-comm_modify vel yes
-fix liq all property/atom d_liquid ghost yes
-neighbor {0.4 * tc.DMIN} bin
-neigh_modify every 1 delay 0 check yes
-timestep 5e-7
-fix nve all nve/sphere
-""" + tc.STATS + f"run 0\nrun {n}\n" + pr
+        deck2 = tc.restart_deck("h.restart") + tc.STATS + f"run 0\nrun {n}\n" + pr
         second, _ = ct.run(deck2, workdir=wd)
         a, h, b = ct.values(one, "s")[0], ct.values(first, "s")[0], ct.values(second, "s")[0]
         self.assertEqual(b[1], h[1], "a bridge formed after the restart")

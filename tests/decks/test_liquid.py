@@ -408,15 +408,7 @@ print "CAP k1 $(c_ke:%.17g) $(fx[1]:%.17g) $(fx[2]:%.17g) $(v_wl:%.17g) $(v_wc:%
                         extra_files={"cloud.data": tc.cloud_data()})
         first, wd = ct.run(deck(tc.STATS + f"run {n}\nwrite_restart h.restart\n" + pr),
                            extra_files={"cloud.data": tc.cloud_data()})
-        deck2 = ct.header() + f"""
-read_restart h.restart
-comm_modify vel yes
-fix liq all property/atom d_liquid ghost yes
-neighbor {0.4 * tc.DMIN} bin
-neigh_modify every 1 delay 0 check yes
-timestep 5e-7
-fix nve all nve/sphere
-""" + tc.STATS + f"run 0\nrun {n}\n" + pr
+        deck2 = tc.restart_deck("h.restart") + tc.STATS + f"run 0\nrun {n}\n" + pr
         second, _ = ct.run(deck2, workdir=wd)
         a, h, b = ct.values(one, "s")[0], ct.values(first, "s")[0], ct.values(second, "s")[0]
         self.assertNotEqual(h[1], 0.0)
@@ -484,16 +476,8 @@ class CloudRules(ct.DeckTest):
         one, wa = self.run_rules(words, body=tc.STATS + "compute br all capillary/bridges\n" +
                                  f"run {n}\nrun 0\nrun {n}\n" + pr + bridges_dump("bend"))
         first, wb = self.run_rules(words, body=tc.STATS + f"run {n}\nwrite_restart h.restart\n" + pr)
-        deck2 = ct.header() + f"""
-read_restart h.restart
-comm_modify vel yes
-fix liq all property/atom d_liquid ghost yes
-neighbor {0.4 * tc.DMIN} bin
-neigh_modify every 1 delay 0 check yes
-timestep 5e-7
-fix nve all nve/sphere
-compute br all capillary/bridges
-""" + tc.STATS + f"run 0\nrun {n}\n" + pr + bridges_dump("bend")
+        deck2 = (tc.restart_deck("h.restart", "compute br all capillary/bridges\n") + tc.STATS
+                 + f"run 0\nrun {n}\n" + pr + bridges_dump("bend"))
         second, _ = ct.run(deck2, workdir=wb)
         a, h, b = ct.values(one, "s")[0], ct.values(first, "s")[0], ct.values(second, "s")[0]
         self.assertGreater(b[2], h[2], "no rupture after the restart: test vacuous")
