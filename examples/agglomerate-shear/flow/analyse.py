@@ -46,7 +46,7 @@ GROUPS = [
     ("inertial number: wet, xi = 4, reduced",
      "wet_I", [("wet_I0.005", "I = 0.005"), ("wet_I0.02", "I = 0.02"), ("wet_I0.08", "I = 0.08"),
                ("wet_I0.2", "I = 0.2")]),
-    ("paper size (20 578 atoms): wet (xi = 4) and dry, I = 0.08",
+    ("the paper-size bed (20 578 atoms) beside the reduced one, I = 0.08 (a run not made yet is left out)",
      "paper", [("paper_wet_I0.08", "paper, wet"), ("paper_dry_I0.08", "paper, dry"),
                ("wet_I0.08", "reduced, wet"), ("dry_I0.08", "reduced, dry")]),
 ]
