@@ -41,6 +41,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import agg_analysis  # noqa: E402
+import fixed_time  # noqa: E402
 import shear_rate  # noqa: E402
 
 MODES = ("g", "b", "e")
@@ -89,15 +90,24 @@ def finished(d, p):
         os.path.isfile(os.path.join(run, "series.dat.gz")) or os.path.isfile(os.path.join(run, "series.dat")))
 
 
-def analyse_point(d, p, start=1.0):
-    r = agg_analysis.analyse(os.path.join(d, p["name"]), start=start)
+def analyse_point(d, p, start=1.0, window="half"):
+    """One run's rates from strain `start` to its end, or (window 'half') to the last
+    sample before half its members are eroded: a straight line through a run that ends
+    eroded away measures the run's length, not a rate (fixed_time.py, 'before half
+    eroded')."""
+    run = os.path.join(d, p["name"])
+    path = os.path.join(run, "series.dat")
+    series = agg_analysis.read_series(path if os.path.exists(path) else path + ".gz")
+    end = fixed_time.half_eroded(series, start) if window == "half" else None
+    r = agg_analysis.analyse(run, start=start, end=end, series=series)
     row = dict(p)
     row.pop("vars")
     row.update({"I": r["I"], "xi": r["xi"], "I_nominal": r.get("I_nominal", r["I"]),
                 "gdot_ratio": r.get("gdot_ratio", 1.0), "gdot_reading": r.get("gdot_reading", "nominal"),
                 "strain_end": r["strain_end"], "start": r["start"], "bonds0": r["bonds0"],
                 "wet0": r["wet0"], "Me_end": float(r["series"]["Me"][-1]),
-                "Mb_reading": r["mb_reading"], "Mg_reading": r["mg_reading"]})
+                "Mb_reading": r["mb_reading"], "Mg_reading": r["mg_reading"],
+                "end": end if end is not None else r["strain_end"]})
     for m in MODES:
         f = r[f"K_{m}_ti"]
         row[f"K{m}"], row[f"K{m}_err"] = float(f.slope), float(f.slope_err)
@@ -213,9 +223,9 @@ def fmt(y, e=None):
     return f"{y:.3g} ± {e:.1g}"
 
 
-def analyse_dir(d, scatter_model=None, start=1.0):
+def analyse_dir(d, scatter_model=None, start=1.0, window="half"):
     pts = read_points(d)
-    rows = [analyse_point(d, p, start) for p in pts if finished(d, p)]
+    rows = [analyse_point(d, p, start, window) for p in pts if finished(d, p)]
     scatter = realisation_scatter(rows)
     for r in rows:
         r["_rel"] = {m + sfx: rel_err(r, m, scatter, scatter_model, sfx) for m in MODES
@@ -244,15 +254,17 @@ def analyse_dir(d, scatter_model=None, start=1.0):
 def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
     L = ["# The collapse test on ξ·I (issue 22)", "",
          f"Written by `tools/collapse.py`. Rates are slopes from strain {rows[0]['start'] if rows else 1:.3g} "
-         f"to each run's end; M_b read as '{rows[0]['Mb_reading'] if rows else '?'}', "
+         f"to each run's end or, where it is given in the column 'fit to', to the last sample before "
+         f"half the members were eroded; M_b read as '{rows[0]['Mb_reading'] if rows else '?'}', "
          f"M_g with '{rows[0]['Mg_reading'] if rows else '?'}'; I and t_i at the shear rate "
          f"'{gdot}' (tools/shear_rate.py), the nominal v/h values in brackets. "
          "The study's law is evaluated at each run's own I and ξ.", ""]
     L += ["## Point by point", "",
-          "| run | scene | I [nominal] | ξ | K_g t_i | law | ratio | K_b t_i | law | ratio | K_e t_i | law | ratio | M_e end |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| run | scene | I [nominal] | ξ | fit to | K_g t_i | law | ratio | K_b t_i | law | ratio | K_e t_i | law | ratio | M_e end |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        c = [r["name"], scene_label(scene_key(r)), f"{r['I']:.3g} [{r['I_nominal']:.3g}]", f"{r['xi']:.3g}"]
+        c = [r["name"], scene_label(scene_key(r)), f"{r['I']:.3g} [{r['I_nominal']:.3g}]", f"{r['xi']:.3g}",
+             f"{r['end']:.3g}" + ("" if r["end"] >= r["strain_end"] else " (half eroded)")]
         for m in MODES:
             y, law = r[f"K{m}"], r[f"law_{m}"]
             c += [fmt(y, y * r["_rel"][m] if math.isfinite(r["_rel"][m]) else r[f"K{m}_err"]),
@@ -371,6 +383,8 @@ def main(argv=None):
                     help="fits.json of fixed_time.py: its realisation scatter model, used when DIR "
                          "has no realisations of its own")
     ap.add_argument("--start", type=float, default=1.0, help="strain where the rate fits start")
+    ap.add_argument("--window", choices=("half", "whole"), default="half",
+                    help="fits end before half the members are eroded (default) or at the run's end")
     agg_analysis.add_reading_options(ap)
     a = ap.parse_args(argv)
     agg_analysis.set_readings(a)
@@ -379,7 +393,7 @@ def main(argv=None):
         with open(a.scatter) as f:
             w = json.load(f)["whole"]
         model = {m: (w["scatter_abs"][m], w["scatter_rel"][m]) for m in MODES}
-    rows, scatter, fits, verdicts, scenes = analyse_dir(a.dir, model, a.start)
+    rows, scatter, fits, verdicts, scenes = analyse_dir(a.dir, model, a.start, a.window)
     if not rows:
         print("collapse: no finished point in", a.dir)
         return 1
