@@ -313,30 +313,32 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
 
 
 def plot_curves(d, rows):
-    """M_g, M_b and M_e against strain for every run (the study's figures 3 and 4), one
-    panel row per scene."""
+    """M_g, M_b and M_e against strain (linear, as the study's figures 3 and 4), one row of
+    panels per scene and nominal xi*I: the two runs of a pair and their realisations
+    (dotted) side by side."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    scenes = sorted({scene_key(r) for r in rows})
-    fig, axes = plt.subplots(len(scenes), 3, figsize=(14, 3.6 * len(scenes)), squeeze=False)
-    for i, key in enumerate(scenes):
-        sr = sorted((r for r in rows if scene_key(r) == key), key=lambda r: r["xi"] * r["I_target"])
-        cols = plt.cm.viridis(np.linspace(0, 0.9, max(len(sr), 1)))
+    groups = sorted({(scene_key(r), round(r["xi"] * r["I_target"], 4)) for r in rows})
+    fig, axes = plt.subplots(len(groups), 3, figsize=(13, 3.2 * len(groups)), squeeze=False)
+    for i, (key, xiI) in enumerate(groups):
+        g = sorted((r for r in rows if scene_key(r) == key and round(r["xi"] * r["I_target"], 4) == xiI),
+                   key=lambda r: (r["I_target"], r["perturb"]))
+        cols = plt.cm.viridis(np.linspace(0, 0.8, max(len({r["I_target"] for r in g}), 1)))
+        ci = {I: c for I, c in zip(sorted({r["I_target"] for r in g}), cols)}
         for j, (k, lab) in enumerate((("Mg", r"elongation $M_g$"), ("Mb", r"breakage $M_b$"),
                                       ("Me", r"erosion $M_e$"))):
             ax = axes[i][j]
-            for c, r in zip(cols, sr):
-                ax.plot(r["curve"]["strain"], r["curve"][k], color=c, lw=1.2,
+            for r in g:
+                ax.plot(r["curve"]["strain"], r["curve"][k], color=ci[r["I_target"]], lw=1.2,
                         ls="-" if r["perturb"] == 0 else ":",
                         label=f"{r['name']}: I = {r['I_target']:g}, ξ = {r['xi']:.1f}")
-            ax.set_xscale("log")
             ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
             ax.set_ylabel(lab + " (–)")
-            ax.set_title(scene_label(key), fontsize=9)
+            ax.set_title(f"{scene_label(key)}; ξI = {xiI:g}", fontsize=9)
         axes[i][0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(d, "results", "curves.png"), dpi=110)
+    fig.savefig(os.path.join(d, "results", "curves.png"), dpi=100)
     plt.close(fig)
 
 
