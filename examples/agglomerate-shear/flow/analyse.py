@@ -33,7 +33,7 @@ GROUPS = [
     ("pressure control: top wall under sigma_p or held at its height, I = 0.08, reduced",
      "plate", [("wet_I0.08_press", "wet, sigma_p"), ("wet_I0.08_fixed", "wet, fixed plate"),
                ("dry_I0.08_press", "dry, sigma_p"), ("dry_I0.08_fixed", "dry, fixed plate")]),
-    ("wall roughness: spacing 0.95 (ours), 0.8 dwall; checkerboard depth 0.5 dwall, I = 0.08",
+    ("wall roughness: spacing 0.95 (ours), 0.8 dwall; checkerboard depth 0.5 dwall, I = 0.08 (a run not made yet is left out)",
      "walls", [("wet_I0.08", "wet, spacing 0.95"), ("wet_I0.08_s0.8", "wet, spacing 0.8"),
                ("wet_I0.08_d0.5", "wet, depth 0.5"), ("dry_I0.08", "dry, spacing 0.95"),
                ("dry_I0.08_s0.8", "dry, spacing 0.8"), ("dry_I0.08_d0.5", "dry, depth 0.5")]),
