@@ -141,7 +141,7 @@ def realisation_scatter(rows):
 
 def rel_err(r, m, scatter, model, suffix=""):
     """Relative error of one run's K t_i: its slope error and the realisation scatter."""
-    y, e = r[f"K{m}{suffix}"], r[f"K{m}{suffix}_err"] if f"K{m}{suffix}_err" in r else r[f"K{m}_err"]
+    y, e = r[f"K{m}{suffix}"], r.get(f"K{m}{suffix}_err", r[f"K{m}_err"])
     if y <= 0:
         return math.nan
     sc = scatter.get(scene_key(r), {}).get(m)
