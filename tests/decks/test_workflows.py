@@ -429,6 +429,32 @@ class WetPourExample(ct.DeckTest):
         self.assertRel(tot, added, 1e-13)
 
 
+class WetPourLiquidExample(ct.DeckTest):
+    """examples/wet-pour-liquid/in.pour-liquid runs with the default liquid rule and with
+    the one that uses every choice (film volume, cap, migration), its bridges form and
+    rupture, and the balance it prints holds: free + bridges + removed = added."""
+
+    def test_example(self):
+        src = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
+        deck = open(os.path.join(src, "examples", "wet-pour-liquid", "in.pour-liquid")).read()
+        load = "variable load index 0\n" if ct.NO_PLUGIN else f"variable plugin index {ct.PLUGIN}\n"
+        for choice in ("fixed", "mercury"):
+            # the whole pour, then 2 000 steps (4 ms) of the turning drum instead of 0.3 s
+            out, _ = ct.run(load + f"variable choice index {choice}\nvariable turn index 2000\n" + deck)
+            m = re.search(r"^choice (\S+) .*: (\S+) bridges, (\S+) formed, (\S+) ruptured$", out, re.M)
+            self.assertIsNotNone(m, out[-2000:])
+            self.assertEqual(m.group(1), choice)
+            nb, nf, nr = (float(x) for x in m.groups()[1:])
+            self.assertGreater(nf, 0, f"{choice}: no bridge formed")
+            self.assertEqual(nb, nf - nr, f"{choice}: bridges = formed - ruptured")
+            m = re.search(r"^liquid balance: .* (\S+) = added (\S+)$", out, re.M)
+            self.assertIsNotNone(m, out[-2000:])
+            tot, added = (float(x) for x in m.groups())
+            # 100 spheres at 3e-10 and 100 at 2e-11
+            self.assertRel(added, 100 * 3e-10 + 100 * 2e-11, 1e-9)
+            self.assertRel(tot, added, 1e-9)
+
+
 class DepositAndReplicate(ct.DeckTest):
     def test_fix_deposit_wet(self):
         # three wet spheres deposited one by one over the bed of POUR (dry spheres removed)
