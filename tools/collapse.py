@@ -85,9 +85,21 @@ def read_points(d):
 
 
 def finished(d, p):
+    """A run that ended (NAME/done) or one that stopped before its end and cannot be
+    continued (NAME/stopped: why, in a line; its series is analysed as far as it goes and
+    the tables say so)."""
     run = os.path.join(d, p["name"])
-    return os.path.isfile(os.path.join(run, "done")) and (
+    return (os.path.isfile(os.path.join(run, "done")) or os.path.isfile(os.path.join(run, "stopped"))) and (
         os.path.isfile(os.path.join(run, "series.dat.gz")) or os.path.isfile(os.path.join(run, "series.dat")))
+
+
+def stopped_reason(d, p):
+    """The line of NAME/stopped, or None for a run that reached its end."""
+    path = os.path.join(d, p["name"], "stopped")
+    if os.path.isfile(os.path.join(d, p["name"], "done")) or not os.path.isfile(path):
+        return None
+    with open(path) as f:
+        return f.read().strip() or "stopped before its end"
 
 
 def analyse_point(d, p, start=1.0, window="half"):
@@ -107,7 +119,9 @@ def analyse_point(d, p, start=1.0, window="half"):
                 "strain_end": r["strain_end"], "start": r["start"], "bonds0": r["bonds0"],
                 "wet0": r["wet0"], "Me_end": float(r["series"]["Me"][-1]),
                 "Mb_reading": r["mb_reading"], "Mg_reading": r["mg_reading"],
-                "end": end if end is not None else r["strain_end"]})
+                "end": end if end is not None else r["strain_end"],
+                "strain_target": float(p["vars"].get("strain", "nan")),
+                "stopped": stopped_reason(d, p)})
     for m in MODES:
         f = r[f"K_{m}_ti"]
         row[f"K{m}"], row[f"K{m}_err"] = float(f.slope), float(f.slope_err)
@@ -271,6 +285,12 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
                   fmt(law), fmt(y / law) if law > 0 else "–"]
         c.append(f"{r['Me_end']:.3f}")
         L.append("| " + " | ".join(c) + " |")
+    for r in rows:
+        if r["stopped"]:
+            L += ["", f"**{r['name']} stopped** at strain {r['strain_end']:.3g} of {r['strain_target']:.3g}: "
+                  f"{r['stopped']} Its rates are fitted to strain {r['end']:.3g}"
+                  + (" (half eroded, inside the part it ran)." if r["end"] < r["strain_end"]
+                     else ", its last sample: they cover less than the run asked for.")]
     L += ["", "Errors: slope error and realisation scatter, in quadrature. Realisation scatter: "
           + ("; ".join(f"{scene_label(k)}: " + ", ".join(f"K_{m} {v[0]*100:.0f} % ({v[1]} runs)"
                                                          for m, v in s.items()) for k, s in scatter.items())
@@ -332,7 +352,8 @@ def plot_curves(d, rows):
             for r in g:
                 ax.plot(r["curve"]["strain"], r["curve"][k], color=ci[r["I_target"]], lw=1.2,
                         ls="-" if r["perturb"] == 0 else ":",
-                        label=f"{r['name']}: I = {r['I_target']:g}, ξ = {r['xi']:.1f}")
+                        label=f"{r['name']}: I = {r['I_target']:g}, ξ = {r['xi']:.1f}"
+                        + (f" (stopped at {r['strain_end']:.2g})" if r["stopped"] else ""))
             ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
             ax.set_ylabel(lab + " (–)")
             ax.set_title(f"{scene_label(key)}; ξI = {xiI:g}", fontsize=9)

@@ -9,6 +9,9 @@
 # after M steps of one invocation.
 # Paths in the points are relative to DIR (tools/run-point.sh resolves them there), so a
 # clone elsewhere runs the same points from any current directory.
+# A point with DIR/NAME/stopped (a line saying why) ended before its end and cannot be
+# continued (its checkpoints are gone): it is skipped too, and analysed as far as it ran
+# (tools/collapse.py); delete that file to run the point again from the start.
 # Run one runner per DIR at a time; KEEP_CLAIMS=1 adds workers to a runner that is
 # already going (its claims are kept, so the new workers take other points).
 #   bash tools/run-sweep.sh DIR [JOBS]
@@ -23,7 +26,7 @@ worker() {
   local line name
   for line in $(seq 1 "$n"); do
     name=$(grep -v '^#' "$dir/points.txt" | sed -n "${line}p" | cut -d' ' -f1)
-    [ -f "$dir/$name/done" ] && continue
+    [ -f "$dir/$name/done" ] || [ -f "$dir/$name/stopped" ] && continue
     mkdir "$claims/$name" 2>/dev/null || continue      # another worker has it
     t0=$(date +%s)
     bash "$here/tools/run-point.sh" "$dir" "$line" > "$claims/$name/out" 2>&1
@@ -44,8 +47,10 @@ worker() {
 }
 for _ in $(seq 1 "$jobs"); do worker & sleep 1; done
 wait
-left=0
+left=0; stopped=0
 for name in $(grep -v '^#' "$dir/points.txt" | cut -d' ' -f1); do
-  [ -f "$dir/$name/done" ] || left=$((left + 1))
+  if [ -f "$dir/$name/done" ]; then :
+  elif [ -f "$dir/$name/stopped" ]; then stopped=$((stopped + 1))
+  else left=$((left + 1)); fi
 done
-echo "run-sweep: $left of $n points not finished"
+echo "run-sweep: $left of $n points not finished, $stopped stopped before their end"

@@ -4,6 +4,7 @@ a known alpha, and the verdict of a pair that collapses and of one that does not
 import math
 import os
 import sys
+import tempfile
 import unittest
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -56,6 +57,31 @@ class Pairs(unittest.TestCase):
         self.assertEqual((p["size"], p["formation"], p["kn"], p["perturb"]), ("paper", "contact", 1e5, 3))
         q = collapse.point_meta("ra1 -var I_target 0.005 -var gamma_s 0.2 -var out ra1")
         self.assertEqual((q["size"], q["formation"], q["perturb"]), ("reduced", "contact", 0))
+
+
+class FinishedOrStopped(unittest.TestCase):
+    def test_which_runs_are_analysed(self):
+        # a run is analysed when it has a series and either reached its end (done) or
+        # stopped for good (stopped, with its reason); a run in progress is not
+        with tempfile.TemporaryDirectory() as d:
+            for name, marks in (("a", {"done": "100"}), ("b", {"stopped": "machine reset."}),
+                                ("c", {}), ("e", {"stopped": ""}), ("f", {"done": "1", "stopped": "x"})):
+                os.makedirs(os.path.join(d, name))
+                with open(os.path.join(d, name, "series.dat"), "w") as f:
+                    f.write("# series\n")
+                for k, v in marks.items():
+                    with open(os.path.join(d, name, k), "w") as f:
+                        f.write(v)
+            os.makedirs(os.path.join(d, "g"))
+            with open(os.path.join(d, "g", "done"), "w") as f:
+                f.write("1")
+            got = {n: collapse.finished(d, {"name": n}) for n in "abcefg"}
+            self.assertEqual(got, {"a": True, "b": True, "c": False, "e": True, "f": True, "g": False})
+            self.assertIsNone(collapse.stopped_reason(d, {"name": "a"}))
+            self.assertEqual(collapse.stopped_reason(d, {"name": "b"}), "machine reset.")
+            self.assertEqual(collapse.stopped_reason(d, {"name": "e"}), "stopped before its end")
+            # a run that has reached its end is not a stopped one, whatever else lies there
+            self.assertIsNone(collapse.stopped_reason(d, {"name": "f"}))
 
 
 class AlphaAndVerdict(unittest.TestCase):
