@@ -45,12 +45,13 @@ void BridgeRemoval::follow_renumbering()
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
   int mine = 0, any;
-  for (int i = 0; i < nlocal; i++) {
-    if (fixb->selftag[i] == 0) fixb->selftag[i] = tag[i];    // new atom: nothing to follow
-    else if (fixb->selftag[i] != tag[i]) mine = 1;
-  }
+  for (int i = 0; i < nlocal; i++)
+    if (fixb->selftag[i] != 0 && fixb->selftag[i] != tag[i]) mine = 1;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
-  if (!any) return;
+  if (!any) {
+    for (int i = 0; i < nlocal; i++) fixb->selftag[i] = tag[i];
+    return;
+  }
 
   fixb->comm_mode = FixCapillaryBridge::COMM_SELFTAG;
   CapillaryCompat::forward_comm(comm, fixb);
@@ -58,6 +59,8 @@ void BridgeRemoval::follow_renumbering()
   const int nall = nlocal + atom->nghost;
   Capillary::TagIndexMap<tagint> old;
   old.reset(nall, nall);
+  // a new atom (selftag 0: made during the last run, never bridged) is in no record;
+  // its new ID may be another atom's old one, so it stays out of the map
   for (int j = nall - 1; j >= 0; j--)
     if (fixb->selftag[j] > 0) old.insert(fixb->selftag[j], j);
   bigint ended = 0;

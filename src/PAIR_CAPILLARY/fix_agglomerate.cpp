@@ -531,13 +531,14 @@ void FixAgglomerate::follow_renumbering()
   const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
   int mine = 0, any = 0;
-  for (int i = 0; i < nlocal; i++) {
-    if (aggtag[i] == 0) aggtag[i] = tag[i];    // created after the start: nothing to follow
-    else if (aggtag[i] != tag[i]) mine = 1;
-  }
+  for (int i = 0; i < nlocal; i++)
+    if (aggtag[i] != 0 && aggtag[i] != tag[i]) mine = 1;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   bytes += sizeof(int);
-  if (!any) return;
+  if (!any) {
+    for (int i = 0; i < nlocal; i++) aggtag[i] = tag[i];
+    return;
+  }
 
   comm_mode = COMM_AGGTAG;
   CapillaryCompat::forward_comm(comm, this);
@@ -545,6 +546,8 @@ void FixAgglomerate::follow_renumbering()
   const int nall = nlocal + atom->nghost;
   Capillary::TagIndexMap<tagint> old;
   old.reset(nall, nall);
+  // an atom created after the start (aggtag 0) is nobody's initial partner, and its new
+  // ID may be another atom's old one: it stays out of the map
   for (int j = nall - 1; j >= 0; j--)
     if (aggtag[j] > 0) old.insert(aggtag[j], j);
   bigint dropped = 0;

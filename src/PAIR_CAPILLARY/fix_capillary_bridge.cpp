@@ -116,6 +116,10 @@ int FixCapillaryBridge::setmask()
 int FixCapillaryBridge::add_bridge(int i, tagint jtag, double v, double s)
 {
   if (nbridge[i] >= maxbridge) return 0;
+  // an atom made during a run (fix pour, deposit) had no ID when set_arrays ran; from
+  // its first bridge on, records name it by the ID it has now, so a renumbering before
+  // the next run (delete_atoms compress yes) must translate from that ID
+  if (selftag[i] == 0) selftag[i] = atom->tag[i];
   partner[i][nbridge[i]] = jtag;
   volume[i][nbridge[i]] = v;
   share[i][nbridge[i]] = s;

@@ -304,6 +304,25 @@ timestep 5e-7
         self.assertIn("atom IDs were renumbered; the initial bonds follow their atoms (0 with", out)
         self.check(ta.parse(out))
 
+    def test_renumbered_ids_with_a_late_atom(self):
+        """As above, with a dry atom created just before (ID 8, far from the ring, never seen
+        at a set-up): compressed, it takes ID 7, the old ID of a ring sphere, and the
+        deletion moves it to the first slot of the atom arrays.  It is nobody's initial
+        partner and must not be taken for that sphere."""
+        pos = ring_positions()
+        body = "run 20\n" + ta.report() + stage_cmds(0, 2, pos)
+        body += ("create_atoms 1 single 0.009 0.001 0.001 units box\n"
+                 "group late id 8\n"
+                 f"set group late diameter {D} density 2600\n"
+                 "delete_atoms group far compress yes\n")
+        body += stage_cmds(2, len(stages()), pos)
+        for npr, grid in ((1, ""), (2, "processors 2 1 1")):
+            with self.subTest(ranks=npr):
+                out, _ = ct.run(setup_deck(far_atom=True, processors=grid) + body, nprocs=npr)
+                self.assertIn("atom IDs were renumbered; the initial bonds follow their atoms (0 with",
+                              out)
+                self.check(ta.parse(out))
+
 
 class BadInput(ct.DeckTest):
     def test_breakage_keyword(self):

@@ -188,6 +188,43 @@ class PourIntoEmptyBox(ct.DeckTest):
         self.assertEqual(max(r[2] for r in rows), 0.0)
         self.assertEqual(max(r[3] for r in rows), 0.0)
 
+    def test_renumbered_right_after_the_pour(self):
+        # delete_atoms compress yes straight after the run that poured the spheres (as
+        # LAMMPS's in.pour.drum does) renumbers atoms made during that run: the bridge
+        # records name them by the IDs they had.  The bridges must follow them exactly as
+        # with compress no.  Before the fix the new atoms took their new IDs as their old
+        # ones, records went to wrong atoms: liquid was made from nothing (in.pour.drum
+        # made wet: 200.0065 for 200 given, 2 ranks) and the count became 3611.5 (1 rank)
+        tail = ("unfix pr\nunfix ins\n"
+                "variable removed equal f_CAPILLARY_BRIDGES[9]\n"
+                "variable nend equal f_CAPILLARY_BRIDGES[10]\n"
+                "group gone id 1:12\n"
+                "delete_atoms group gone compress {c}\n"
+                "run 0\n"
+                'print "CAP del ${{nb}} $(v_nend) $(v_tot:%.17g) $(v_added:%.17g) $(v_removed:%.17g) $(atoms)"\n'
+                "run 500\n"
+                'print "CAP after ${{nb}} $(v_tot:%.17g) $(v_added:%.17g)"\n')
+        head = POUR_LJ[:POUR_LJ.index("unfix pr")]
+        got = {}
+        for np_ in (1, 2):
+            for c in ("no", "yes"):
+                with self.subTest(ranks=np_, compress=c):
+                    deck = head.format(pairkw="", npour=300, steps=9000) + tail.format(c=c)
+                    out, _ = ct.run(ct.header() + deck, nprocs=np_)
+                    if c == "yes":
+                        self.assertIn("atom IDs were renumbered", out)
+                    nb, nend, tot, added, removed, n = ct.values(out, "del")[0]
+                    self.assertGreater(nb, 0)
+                    self.assertGreater(nend, 0, "the deleted spheres had no bridge: vacuous")
+                    self.assertEqual(n, ct.values(out, "p")[-1][1] - 12)
+                    # free + bridges + removed = added, before and after more steps
+                    self.assertRel(tot, added, 1e-12)
+                    nb2, tot2, added2 = ct.values(out, "after")[0]
+                    self.assertRel(tot2, added2, 1e-12)
+                    got[np_, c] = (nb, nend, tot, removed)
+            # the same bridges end and the same survive, whatever the IDs
+            self.assertEqual(got[np_, "yes"], got[np_, "no"])
+
     def test_deposit_si(self):
         for np_ in (1, 2):
             with self.subTest(ranks=np_):
