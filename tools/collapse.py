@@ -76,7 +76,7 @@ def scene_key(p):
 
 def scene_label(key):
     size, form, kn = key
-    return f"{size}, formation {form}, k_n {kn:g}"
+    return f"{size}, formation {form}, k_n {kn:.0e}".replace("e+0", "e") + " N/m"
 
 
 def read_points(d):
@@ -354,10 +354,13 @@ def plot_curves(d, rows):
                         ls="-" if r["perturb"] == 0 else ":",
                         label=f"{r['name']}: I = {r['I_target']:g}, ξ = {r['xi']:.1f}"
                         + (f" (stopped at {r['strain_end']:.2g})" if r["stopped"] else ""))
+                if r["end"] < r["strain_end"]:
+                    # where the fits end: half the members eroded
+                    ax.axvline(r["end"], color=ci[r["I_target"]], lw=0.8, ls="--")
             ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
             ax.set_ylabel(lab + " (–)")
-            ax.set_title(f"{scene_label(key)}; ξI = {xiI:g}", fontsize=9)
-        axes[i][0].legend(fontsize=7)
+            ax.set_title(f"{scene_label(key)}; ξI = {xiI:.2g} (nominal)", fontsize=9)
+        axes[i][0].legend(fontsize=7, title="dashed: fits end (half eroded)", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "results", "curves.png"), dpi=100)
     plt.close(fig)
