@@ -48,7 +48,10 @@ MODES = ("g", "b", "e")
 BETA = {"g": 1.0, "b": 1.0, "e": -1.0}
 # the study's laws as quoted in issue 22 (SPEC 7 gives their form)
 STUDY = {"g": (6.5e-4, -0.88), "b": (3.0e-3, -0.65), "e": (4.5e-2, 1.4, 0.052)}
-PAIR_TOL = 0.01
+# pairs at nominal xi*I equal within 10 %: the issue's third pair, (0.04, 8) and (0.15, 2),
+# is 0.32 against 0.30, and the fixed-time grid's I = 0.3 row pairs so with I = 0.08; the
+# verdict's residual moves each rate along the power law by the difference (pair_verdict)
+PAIR_TOL = 0.1
 
 
 def study_law(m, I, xi):
@@ -201,7 +204,7 @@ def fit_alpha(rows, m, suffix=""):
 
 
 def pairs_of(rows):
-    """Pairs (low I, high I) of one scene at equal nominal xi*I (perturb 0 only)."""
+    """Pairs (low I, high I) of one scene at equal nominal xi*I within PAIR_TOL (perturb 0 only)."""
     base = sorted((r for r in rows if r["perturb"] == 0), key=lambda r: r["name"])
     out = []
     for i, p in enumerate(base):
@@ -213,6 +216,24 @@ def pairs_of(rows):
                 lo, hi = sorted((p, q), key=lambda r: r["I_target"])
                 out.append((lo, hi))
     return out
+
+
+def xi_I_groups(rows):
+    """[(scene, label, runs)]: the runs of a scene whose nominal xi*I lie within PAIR_TOL of
+    the group's smallest, as pairs_of pairs them; the label gives the range, rounded."""
+    out = []
+    for key in sorted({scene_key(r) for r in rows}):
+        sr = sorted((r for r in rows if scene_key(r) == key), key=lambda r: r["gamma_s"] * r["I_target"])
+        for r in sr:
+            x = r["gamma_s"] * r["I_target"]
+            if out and out[-1][0] == key and x - out[-1][3] <= PAIR_TOL * out[-1][3]:
+                out[-1][2].append(r)
+            else:
+                out.append([key, None, [r], x])
+    for grp in out:
+        xs = sorted({round(r["xi"] * r["I_target"], 10) for r in grp[2]})
+        grp[1] = f"{xs[0]:.2g}" if f"{xs[0]:.2g}" == f"{xs[-1]:.2g}" else f"{xs[0]:.2g}–{xs[-1]:.2g}"
+    return [(k, lab, g) for k, lab, g, _ in out]
 
 
 def pair_verdict(lo, hi, m, n, suffix=""):
@@ -339,11 +360,10 @@ def plot_curves(d, rows):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    groups = sorted({(scene_key(r), round(r["xi"] * r["I_target"], 4)) for r in rows})
+    groups = xi_I_groups(rows)
     fig, axes = plt.subplots(len(groups), 3, figsize=(13, 3.2 * len(groups)), squeeze=False)
-    for i, (key, xiI) in enumerate(groups):
-        g = sorted((r for r in rows if scene_key(r) == key and round(r["xi"] * r["I_target"], 4) == xiI),
-                   key=lambda r: (r["I_target"], r["perturb"]))
+    for i, (key, xiI, g) in enumerate(groups):
+        g = sorted(g, key=lambda r: (r["I_target"], r["perturb"]))
         cols = plt.cm.viridis(np.linspace(0, 0.8, max(len({r["I_target"] for r in g}), 1)))
         ci = {I: c for I, c in zip(sorted({r["I_target"] for r in g}), cols)}
         for j, (k, lab) in enumerate((("Mg", r"elongation $M_g$"), ("Mb", r"breakage $M_b$"),
@@ -359,7 +379,7 @@ def plot_curves(d, rows):
                     ax.axvline(r["end"], color=ci[r["I_target"]], lw=0.8, ls="--")
             ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
             ax.set_ylabel(lab + " (–)")
-            ax.set_title(f"{scene_label(key)}; ξI = {xiI:.2g} (nominal)", fontsize=9)
+            ax.set_title(f"{scene_label(key)}; ξI = {xiI} (nominal)", fontsize=9)
         axes[i][0].legend(fontsize=7, title="dashed: fits end (half eroded)", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "results", "curves.png"), dpi=100)

@@ -38,6 +38,14 @@ if [ "${DRYRUN:-0}" = 1 ]; then
   echo "run-point: $name: $LMP -in in.shear -var plugin $PLUGIN $vars (in $here/examples/agglomerate-shear)"
   exit 0
 fi
+# the prepared bed must exist (beds are not committed: the sweep's README says how each
+# is made); say so before LAMMPS starts, not in a LAMMPS ERROR per point
+for ((k = 0; k + 2 < ${#words[@]}; k++)); do
+  if [ "${words[k]}" = -var ] && [ "${words[k+1]}" = bed ] && [ ! -f "${words[k+2]}" ]; then
+    echo "run-point: $name: the bed ${words[k+2]} does not exist; make it first (see $dir/README.md)" >&2
+    exit 1
+  fi
+done
 mkdir -p "$out"
 load=1
 [[ " $vars " == *" -var load 0 "* ]] && load=0

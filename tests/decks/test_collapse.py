@@ -51,6 +51,20 @@ class Pairs(unittest.TestCase):
         # the low-I run comes first
         self.assertEqual(got, [("a1", "a2"), ("ra1", "ra2")])
 
+    def test_pairs_within_ten_percent(self):
+        # the third pair, (0.04, 8) and (0.15, 2), is at xi*I 0.32 and 0.30: paired,
+        # and drawn in one row of the curves; 0.02 and 0.08 are not
+        rows = [row("rc1", 0.04, 8, 1, 1, size="reduced"), row("rc2", 0.15, 2, 1, 1, size="reduced"),
+                row("ra1", 0.005, 4, 1, 1, size="reduced"), row("rb2", 0.08, 1, 1, 1, size="reduced")]
+        got = [(lo["name"], hi["name"]) for lo, hi in collapse.pairs_of(rows)]
+        self.assertEqual(got, [("rc1", "rc2")])
+        groups = collapse.xi_I_groups(rows)
+        self.assertEqual([(lab, sorted(r["name"] for r in g)) for _, lab, g in groups],
+                         [("0.02", ["ra1"]), ("0.08", ["rb2"]), ("0.3–0.32", ["rc1", "rc2"])])
+        # 15 % apart is two points, not a pair
+        far = [row("x1", 0.04, 8, 1, 1), row("x2", 0.15, 1.85, 1, 1)]
+        self.assertEqual(collapse.pairs_of(far), [])
+
     def test_points_file_meta(self):
         p = collapse.point_meta("fa1 -var size paper -var I_target 0.005 -var gamma_s 0.2139 "
                                 "-var kn 1e5 -var formation contact -var perturb 3 -var out fa1")
