@@ -88,7 +88,8 @@ make_bed() {  # make_bed NAME: beds/NAME/agg.restart
   local np=2; [ "$size" = paper ] && np=1
   lmp_np "$np" -in in.walls -var size "$size" -var plugin "$PLUGIN" -var out "$d" "${walls[@]}" -log "$d/log.walls" > "$d/screen.walls"
   lmp_np "$np" -in in.probe -var size "$size" -var plugin "$PLUGIN" -var out "$d" -log "$d/log.probe" > "$d/screen.probe"
-  grep -h '^STAGE' "$d"/log.bed "$d"/log.walls "$d"/log.probe 2>/dev/null | sed "s/^/  [$name] /"
+  # a bed made from another's bed.data has no log.bed: grep's status 2 must not end the script
+  { grep -h '^STAGE' "$d"/log.bed "$d"/log.walls "$d"/log.probe 2>/dev/null || true; } | sed "s/^/  [$name] /"
 }
 
 run_one() {  # run_one NAME BED VARS
