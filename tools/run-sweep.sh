@@ -32,8 +32,11 @@ worker() {
     bash "$here/tools/run-point.sh" "$dir" "$line" > "$claims/$name/out" 2>&1
     rc=$?
     # wall seconds of every invocation of a point that was stopped and continued
-    prev=$(cat "$dir/$name/elapsed" 2>/dev/null || echo 0)
-    echo "$(( prev + $(date +%s) - t0 ))" > "$dir/$name/elapsed"
+    # (a point that stopped before LAMMPS started, a missing bed, has no folder)
+    if [ -d "$dir/$name" ]; then
+      prev=$(cat "$dir/$name/elapsed" 2>/dev/null || echo 0)
+      echo "$(( prev + $(date +%s) - t0 ))" > "$dir/$name/elapsed"
+    fi
     if [ "$rc" = 0 ]; then
       gzip -f "$dir/$name/series.dat"
       mv "$dir/$name/elapsed" "$dir/$name/done"
