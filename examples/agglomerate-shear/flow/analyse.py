@@ -33,7 +33,7 @@ GROUPS = [
     ("pressure control: top wall under sigma_p or held at its height, I = 0.08, reduced",
      "plate", [("wet_I0.08_press", "wet, sigma_p"), ("wet_I0.08_fixed", "wet, fixed plate"),
                ("dry_I0.08_press", "dry, sigma_p"), ("dry_I0.08_fixed", "dry, fixed plate")]),
-    ("wall roughness: spacing 0.95 (ours), 0.8 dwall; checkerboard depth 0.5 dwall, I = 0.08 (a run not made yet is left out)",
+    ("wall roughness: spacing 0.95 (ours), 0.8 dwall; checkerboard depth 0.5 dwall, I = 0.08",
      "walls", [("wet_I0.08", "wet, spacing 0.95"), ("wet_I0.08_s0.8", "wet, spacing 0.8"),
                ("wet_I0.08_d0.5", "wet, depth 0.5"), ("dry_I0.08", "dry, spacing 0.95"),
                ("dry_I0.08_s0.8", "dry, spacing 0.8"), ("dry_I0.08_d0.5", "dry, depth 0.5")]),
@@ -46,7 +46,7 @@ GROUPS = [
     ("inertial number: wet, xi = 4, reduced",
      "wet_I", [("wet_I0.005", "I = 0.005"), ("wet_I0.02", "I = 0.02"), ("wet_I0.08", "I = 0.08"),
                ("wet_I0.2", "I = 0.2")]),
-    ("the paper-size bed (20 578 atoms) beside the reduced one, I = 0.08 (a run not made yet is left out)",
+    ("the paper-size bed (20 578 atoms) beside the reduced one, I = 0.08",
      "paper", [("paper_wet_I0.08", "paper, wet"), ("paper_dry_I0.08", "paper, dry"),
                ("wet_I0.08", "reduced, wet"), ("dry_I0.08", "reduced, dry")]),
 ]
@@ -158,7 +158,9 @@ def plot_group(rows, title, tag, members, outdir):
     axes[1].set_xlim(0, 2.5)
     axes[2].set_xlabel("granular temperature $T / v^2$ ($10^{-3}$), T = ($\\delta v_x^2 + v_y^2 + v_z^2$)/3")
     axes[1].legend(fontsize=7)
-    fig.suptitle(title + " (shaded: the agglomerate's members, profiles from strain 1)", fontsize=9)
+    missing = [lab for n, lab in members if n not in by]
+    left_out = f" (not run yet, left out: {', '.join(missing)})" if missing else ""
+    fig.suptitle(title + left_out + " (shaded: the agglomerate's members, profiles from strain 1)", fontsize=9)
     fig.tight_layout()
     path = os.path.join(outdir, f"profiles_{tag}.png")
     fig.savefig(path, dpi=110)
