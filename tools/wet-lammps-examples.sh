@@ -32,7 +32,7 @@ wet_pour() {    # 3D chute pour: gran/hooke/history -> gran/hooke/history/capill
       -e "s|^fix\s*ins all pour.*|&\nfix wet all capillary/wet 0.05\n$obs|" \
       -e 's|^thermo_style.*|thermo_style custom step atoms ke v_nb v_tot v_added|' "$ex/pour/in.pour"
 }
-wet_pour2d() {  # 2D pour: the Hertz law has no capillary twin, Hooke with the same stiffness
+wet_pour2d() {  # 2D pour: gran/hertz/history has no capillary twin; gran/hooke/history/capillary, same constants
   sed -e "s|^pair_style.*|$liq\npair_style gran/hooke/history/capillary 4000.0 NULL 100.0 NULL 0.5 0|" \
       -e 's|^pair_coeff.*|pair_coeff * * capillary 0.5 0 volume 0.01|' \
       -e "s|^fix\s*3 all enforce2d|&\nfix wet all capillary/wet 0.05\n$obs|" \
