@@ -37,7 +37,7 @@ GROUPS = [
      "walls", [("wet_I0.08", "wet, spacing 0.95"), ("wet_I0.08_s0.8", "wet, spacing 0.8"),
                ("wet_I0.08_d0.5", "wet, depth 0.5"), ("dry_I0.08", "dry, spacing 0.95"),
                ("dry_I0.08_s0.8", "dry, spacing 0.8"), ("dry_I0.08_d0.5", "dry, depth 0.5")]),
-    ("granular temperature from the walls: wall contacts damped (g_n = 1.5 N s/m), I = 0.08",
+    ("granular temperature from the walls: wall contacts damped more (g_n = 0.5 instead of 0.253 N s/m), I = 0.08",
      "wallgn", [("wet_I0.08", "wet, g_n 0.253"), ("wet_I0.08_wallgn", "wet, walls g_n 0.5"),
                 ("dry_I0.08", "dry, g_n 0.253"), ("dry_I0.08_wallgn", "dry, walls g_n 0.5")]),
     ("inertial number: dry bed, reduced",
