@@ -226,7 +226,9 @@ def main(argv=None):
             sel = [r for r in rows if r["group"] == g]
             if sel:
                 f.write(title + "\n\n" + table(sel) + "\n")
-    keep = [{k: v for k, v in r.items() if k != "profile"} for r in rows]
+    # paths relative to this folder, so that the file is the same in any clone
+    keep = [{k: (os.path.relpath(v, HERE) if k == "outdir" else v) for k, v in r.items() if k != "profile"}
+            for r in rows]
     with open(os.path.join(out, "ratios.json"), "w") as f:
         json.dump(keep, f, indent=1)
     for title, tag, members in GROUPS:
