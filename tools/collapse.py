@@ -92,8 +92,9 @@ def finished(d, p):
     continued (NAME/stopped: why, in a line; its series is analysed as far as it goes and
     the tables say so)."""
     run = os.path.join(d, p["name"])
-    return (os.path.isfile(os.path.join(run, "done")) or os.path.isfile(os.path.join(run, "stopped"))) and (
-        os.path.isfile(os.path.join(run, "series.dat.gz")) or os.path.isfile(os.path.join(run, "series.dat")))
+    ended = os.path.isfile(os.path.join(run, "done")) or stopped_reason(d, p) is not None
+    return ended and (os.path.isfile(os.path.join(run, "series.dat.gz"))
+                      or os.path.isfile(os.path.join(run, "series.dat")))
 
 
 def stopped_reason(d, p):
@@ -203,6 +204,16 @@ def fit_alpha(rows, m, suffix=""):
             "chi2_red": chi2}
 
 
+def nominal_xi_I(r):
+    return r["gamma_s"] * r["I_target"]
+
+
+def same_xi_I(p, q):
+    """Nominal xi*I within PAIR_TOL of the smaller one."""
+    a, b = sorted((nominal_xi_I(p), nominal_xi_I(q)))
+    return b - a <= PAIR_TOL * a
+
+
 def pairs_of(rows):
     """Pairs (low I, high I) of one scene at equal nominal xi*I within PAIR_TOL (perturb 0 only)."""
     base = sorted((r for r in rows if r["perturb"] == 0), key=lambda r: r["name"])
@@ -211,8 +222,7 @@ def pairs_of(rows):
         for q in base[i + 1:]:
             if scene_key(p) != scene_key(q):
                 continue
-            xp, xq = p["gamma_s"] * p["I_target"], q["gamma_s"] * q["I_target"]
-            if abs(xp - xq) <= PAIR_TOL * xp:
+            if same_xi_I(p, q):
                 lo, hi = sorted((p, q), key=lambda r: r["I_target"])
                 out.append((lo, hi))
     return out
@@ -223,17 +233,16 @@ def xi_I_groups(rows):
     the group's smallest, as pairs_of pairs them; the label gives the range, rounded."""
     out = []
     for key in sorted({scene_key(r) for r in rows}):
-        sr = sorted((r for r in rows if scene_key(r) == key), key=lambda r: r["gamma_s"] * r["I_target"])
-        for r in sr:
-            x = r["gamma_s"] * r["I_target"]
-            if out and out[-1][0] == key and x - out[-1][3] <= PAIR_TOL * out[-1][3]:
+        for r in sorted((r for r in rows if scene_key(r) == key), key=nominal_xi_I):
+            # against the group's smallest, its first run
+            if out and out[-1][0] == key and same_xi_I(out[-1][2][0], r):
                 out[-1][2].append(r)
             else:
-                out.append([key, None, [r], x])
+                out.append([key, None, [r]])
     for grp in out:
         xs = sorted({round(r["xi"] * r["I_target"], 10) for r in grp[2]})
         grp[1] = f"{xs[0]:.2g}" if f"{xs[0]:.2g}" == f"{xs[-1]:.2g}" else f"{xs[0]:.2g}–{xs[-1]:.2g}"
-    return [(k, lab, g) for k, lab, g, _ in out]
+    return [tuple(grp) for grp in out]
 
 
 def pair_verdict(lo, hi, m, n, suffix=""):

@@ -26,11 +26,13 @@ name=${spec%% *}; vars=${spec#* }
 sweepdir=$(cd "$dir" && pwd)
 # the path variables (sweep.py PATH_VARS) resolved against the sweep's folder
 read -r -a words <<< "$vars"
+bed=""
 for ((k = 0; k + 2 < ${#words[@]}; k++)); do
   if [ "${words[k]}" = -var ] && { [ "${words[k+1]}" = bed ] || [ "${words[k+1]}" = out ]; } \
      && [ "${words[k+2]:0:1}" != / ]; then
     words[k+2]=$sweepdir/${words[k+2]}
   fi
+  [ "${words[k]}" = -var ] && [ "${words[k+1]}" = bed ] && bed=${words[k+2]}
 done
 vars="${words[*]}"
 out=$sweepdir/$name
@@ -40,12 +42,10 @@ if [ "${DRYRUN:-0}" = 1 ]; then
 fi
 # the prepared bed must exist (beds are not committed: the sweep's README says how each
 # is made); say so before LAMMPS starts, not in a LAMMPS ERROR per point
-for ((k = 0; k + 2 < ${#words[@]}; k++)); do
-  if [ "${words[k]}" = -var ] && [ "${words[k+1]}" = bed ] && [ ! -f "${words[k+2]}" ]; then
-    echo "run-point: $name: the bed ${words[k+2]} does not exist; make it first (see $dir/README.md)" >&2
-    exit 1
-  fi
-done
+if [ -n "$bed" ] && [ ! -f "$bed" ]; then
+  echo "run-point: $name: the bed $bed does not exist; make it first (see $dir/README.md)" >&2
+  exit 1
+fi
 mkdir -p "$out"
 load=1
 [[ " $vars " == *" -var load 0 "* ]] && load=0
