@@ -29,7 +29,9 @@ only for e), its error by propagation of the fit's covariance.
 
     /usr/bin/python3 tools/collapse.py DIR [--gdot agg|central|whole|nominal] [--scatter FITS]
 writes DIR/results/collapse.md, collapse.json, curves.png (M against strain, the study's
-figures 3 and 4) and pairs.png.
+figures 3 and 4) and pairs.png.  collapse.md also holds the size factor (each paper-size
+run's K t_i over the reduced run's at the same point, size_factors) and SPEC 7 run by run
+(fate, lumps, clusters, linearity of M_g and M_b, dry-wet forces).
 """
 import argparse
 import json
@@ -43,6 +45,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import agg_analysis  # noqa: E402
 import fixed_time  # noqa: E402
 import shear_rate  # noqa: E402
+import sweep  # noqa: E402
 
 MODES = ("g", "b", "e")
 BETA = {"g": 1.0, "b": 1.0, "e": -1.0}
@@ -135,6 +138,13 @@ def analyse_point(d, p, start=1.0, window="half"):
         row[f"law_{m}"] = study_law(m, row["I"], row["xi"])
         row[f"law_{m}_nominal"] = study_law(m, row["I_nominal"], row["xi"])
     s = r["series"]
+    # SPEC 7, run by run: its fate, lumps (the largest rise of M_e between two analyses:
+    # fix agglomerate drains a fragment at once), clusters of wet particles, linearity of
+    # M_g and M_b over the fit window, dry-wet contact force in sigma_p <d>^2
+    row.update({"dispersed": sweep.dispersed(s),
+                "dMe_max": float(np.max(np.diff(s["Me"]))) if len(s["Me"]) > 1 else 0.0,
+                "ncl_max": int(np.max(s["ncl"])), "r2_g": float(r["K_g"].r2),
+                "r2_b": float(r["K_b"].r2), "Fn": r["Fn"], "Ft": r["Ft"]})
     row["curve"] = {"strain": s["strain_now"].tolist(), "Mg": s["Mg"].tolist(),
                     "Mb": s["Mb"].tolist(), "Me": s["Me"].tolist()}
     return row
@@ -245,6 +255,36 @@ def xi_I_groups(rows):
     return [tuple(grp) for grp in out]
 
 
+def size_factors(rows):
+    """[(paper run, reduced run, {m: (ratio, rel_err) or None})]: each paper-size run of
+    perturb 0 beside the reduced run at the same nominal point (I_target, gamma_s) with the
+    same formation and k_n, K t_i paper / reduced at the measured shear rate, the relative
+    errors (slope and scatter) in quadrature."""
+    reduced = {(r["formation"], r["kn"], r["I_target"], r["gamma_s"]): r for r in rows
+               if r["size"] == "reduced" and r["perturb"] == 0}
+    out = []
+    for p in sorted((r for r in rows if r["size"] == "paper" and r["perturb"] == 0),
+                    key=lambda r: r["name"]):
+        q = reduced.get((p["formation"], p["kn"], p["I_target"], p["gamma_s"]))
+        if q is None:
+            continue
+        f = {}
+        for m in MODES:
+            y1, y2 = p[f"K{m}"], q[f"K{m}"]
+            f[m] = ((y1 / y2, math.hypot(p["_rel"][m], q["_rel"][m]))
+                    if y1 > 0 and y2 > 0 else None)
+        out.append((p, q, f))
+    return out
+
+
+def fate(r, lump=0.1):
+    """SPEC 7's first two observations for one run: 'disperses at once' (half the members
+    lost before strain 1), 'survives' (M_e < 0.5 at its end), else 'erodes'; and whether a
+    lump (a fragment of >= `lump` of the members, tools/observations.py's LUMP) left."""
+    f = "disperses at once" if r["dispersed"] else ("survives" if r["Me_end"] < 0.5 else "erodes")
+    return f, r["dMe_max"] >= lump
+
+
 def pair_verdict(lo, hi, m, n, suffix=""):
     """(residual, error, |r|/error) of the pair on mode m, or None when a rate is 0 or negative."""
     y1, y2 = lo[f"K{m}{suffix}"], hi[f"K{m}{suffix}"]
@@ -344,6 +384,31 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
                 cells.append(f"{r:+.2f} ± {e:.2f}" + (f" (n {v['n_' + m + sfx]:.2f})" if sfx == "" else ""))
                 cells.append(("collapses" if z < 2 else "does not") + f" ({z:.1f} σ)")
             L.append("| " + " | ".join(cells) + " |")
+    sf = size_factors(rows)
+    if sf:
+        L += ["", "## Size factor: paper / reduced at the same point", "",
+              "K t_i of the paper-size run over the reduced run's, same nominal I and ξ, same "
+              "formation and k_n, at the measured γ̇ (errors: both runs', in quadrature).", "",
+              "| paper / reduced | I [nominal] | ξ | K_g | K_b | K_e |", "|---|---|---|---|---|---|"]
+        for p, q, f in sf:
+            c = [f"{p['name']} / {q['name']}", f"{p['I']:.3g} / {q['I']:.3g} [{p['I_nominal']:.3g}]",
+                 f"{p['xi']:.3g}"]
+            c += [fmt(f[m][0], f[m][0] * f[m][1]) if f[m] else "a rate ≤ 0" for m in MODES]
+            L.append("| " + " | ".join(c) + " |")
+    L += ["", "## SPEC §7 run by run", "",
+          "Fate: 'disperses at once' when half the members are lost before strain 1, "
+          "'survives' when M_e < 0.5 at the end, else 'erodes'. Lump: a fragment of ≥ 0.1 of "
+          "the members lost between two analyses (largest rise of M_e). Clusters: the most "
+          "clusters of wet particles at one analysis (1: never split). R²: linear fits of M_g "
+          "and M_b over the fit window. ⟨F_n⟩, ⟨F_t⟩: mean dry–wet contact forces in σ_p⟨d⟩².", "",
+          "| run | scene | I | ξ | fate | largest M_e rise | lump | clusters (max) | R² M_g | R² M_b | ⟨F_n⟩ | ⟨F_t⟩ |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        f, lumped = fate(r)
+        L.append("| " + " | ".join([r["name"], scene_label(scene_key(r)), f"{r['I']:.3g}", f"{r['xi']:.3g}",
+                                    f, f"{r['dMe_max']:.3f}", "yes" if lumped else "no",
+                                    str(r["ncl_max"]), f"{r['r2_g']:.2f}", f"{r['r2_b']:.2f}",
+                                    f"{r['Fn']:.2f}", f"{r['Ft']:.2f}"]) + " |")
     L += ["", "## α fitted per scene", "",
           "ln K t_i = c0 + c_I ln I + c_ξ ln ξ, α = β c_I / c_ξ (β = +1 for g, b; −1 for e, eroding runs "
           "only); the study: α_g = α_b = 1, α_e = 1/4.", "",

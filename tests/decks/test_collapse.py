@@ -134,5 +134,29 @@ class AlphaAndVerdict(unittest.TestCase):
         self.assertIsNone(collapse.pair_verdict(lo, hi, "e", 1.0))
 
 
+class SizeFactorAndFate(unittest.TestCase):
+    def test_size_factor_pairs_the_same_point(self):
+        # a paper run beside the reduced run of its point, scene and k_n; the realisation,
+        # the other formation and a point without a reduced twin get no row
+        rows = [row("a1", 0.005, 4, 0.3, 0.2), row("ra1", 0.005, 4, 0.1, 0.4, size="reduced"),
+                row("a2s2", 0.005, 4, 0.3, 0.2, perturb=2),
+                row("fa1", 0.005, 4, 0.3, 0.2, formation="contact"),
+                row("b1", 0.01, 8, 0.1, 0.1), row("rb2", 0.08, 1, 0.1, 0.1, size="reduced")]
+        got = collapse.size_factors(rows)
+        self.assertEqual([(p["name"], q["name"]) for p, q, _ in got], [("a1", "ra1")])
+        f = got[0][2]
+        self.assertAlmostEqual(f["g"][0], 3.0, places=12)
+        self.assertAlmostEqual(f["b"][0], 0.5, places=12)
+        self.assertAlmostEqual(f["g"][1], math.hypot(0.05, 0.05), places=12)
+        self.assertIsNone(f["e"])           # no erosion in either run: no ratio
+
+    def test_fate(self):
+        base = {"dispersed": False, "Me_end": 0.2, "dMe_max": 0.05}
+        self.assertEqual(collapse.fate(base), ("survives", False))
+        self.assertEqual(collapse.fate(dict(base, Me_end=0.9, dMe_max=0.1)), ("erodes", True))
+        self.assertEqual(collapse.fate(dict(base, dispersed=True, Me_end=1.0)),
+                         ("disperses at once", False))
+
+
 if __name__ == "__main__":
     unittest.main()
