@@ -44,6 +44,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import agg_analysis  # noqa: E402
 import fixed_time  # noqa: E402
+import observations  # noqa: E402
 import shear_rate  # noqa: E402
 import sweep  # noqa: E402
 
@@ -142,7 +143,7 @@ def analyse_point(d, p, start=1.0, window="half"):
     # fix agglomerate drains a fragment at once), clusters of wet particles, linearity of
     # M_g and M_b over the fit window, dry-wet contact force in sigma_p <d>^2
     row.update({"dispersed": sweep.dispersed(s),
-                "dMe_max": float(np.max(np.diff(s["Me"]))) if len(s["Me"]) > 1 else 0.0,
+                "dMe_max": fixed_time.largest_me_rise(s),
                 "ncl_max": int(np.max(s["ncl"])), "r2_g": float(r["K_g"].r2),
                 "r2_b": float(r["K_b"].r2), "Fn": r["Fn"], "Ft": r["Ft"]})
     row["curve"] = {"strain": s["strain_now"].tolist(), "Mg": s["Mg"].tolist(),
@@ -277,10 +278,10 @@ def size_factors(rows):
     return out
 
 
-def fate(r, lump=0.1):
+def fate(r, lump=observations.LUMP):
     """SPEC 7's first two observations for one run: 'disperses at once' (half the members
     lost before strain 1), 'survives' (M_e < 0.5 at its end), else 'erodes'; and whether a
-    lump (a fragment of >= `lump` of the members, tools/observations.py's LUMP) left."""
+    lump (a fragment of >= `lump` of the members, the sweep's criterion) left."""
     f = "disperses at once" if r["dispersed"] else ("survives" if r["Me_end"] < 0.5 else "erodes")
     return f, r["dMe_max"] >= lump
 

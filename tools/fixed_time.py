@@ -73,6 +73,13 @@ def finished(d):
     return out
 
 
+def largest_me_rise(series):
+    """The largest rise of M_e between two analyses: a lump leaving at once (fix
+    agglomerate drains a fragment in one analysis)."""
+    me = series["Me"]
+    return float(np.max(np.diff(me))) if len(me) > 1 else 0.0
+
+
 def fit_windows(pdir, base, series):
     """One row per protocol for the run in pdir whose series is given: its rates and means
     over each protocol's window."""
@@ -82,8 +89,7 @@ def fit_windows(pdir, base, series):
             end = half_eroded(series, start)
         r = agg_analysis.analyse(pdir, start=start, end=end, series=series)
         s = r["series"]
-        # the largest rise of M_e between two analyses: a lump leaving at once
-        dme = float(np.max(np.diff(s["Me"]))) if len(s["Me"]) > 1 else 0.0
+        dme = largest_me_rise(s)
         row = dict(base, protocol=proto, I=r["I"], xi=r["xi"], strain=r["strain_end"],
                    fit_end=end if end is not None else r["strain_end"],
                    steady_from=r["start"], dispersed=sweep.dispersed(s), Fn=r["Fn"],
