@@ -398,7 +398,8 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
             L.append("| " + " | ".join(c) + " |")
     L += ["", "## SPEC §7 run by run", "",
           "Fate: 'disperses at once' when half the members are lost before strain 1, "
-          "'survives' when M_e < 0.5 at the end, else 'erodes'. Lump: a fragment of ≥ 0.1 of "
+          "'survives' when M_e < 0.5 at the end, else 'erodes'. "
+          f"Lump: a fragment of ≥ {observations.LUMP:g} of "
           "the members lost between two analyses (largest rise of M_e). Clusters: the most "
           "clusters of wet particles at one analysis (1: never split). R²: linear fits of M_g "
           "and M_b over the fit window. ⟨F_n⟩, ⟨F_t⟩: mean dry–wet contact forces in σ_p⟨d⟩².", "",
