@@ -129,7 +129,11 @@ def analyse_point(d, p, start=1.0, window="half"):
                 "Mb_reading": r["mb_reading"], "Mg_reading": r["mg_reading"],
                 "end": end if end is not None else r["strain_end"],
                 "strain_target": float(p["vars"].get("strain", "nan")),
+                "stop_eroded": float(p["vars"].get("stop_eroded", 0.0)),
                 "stopped": stopped_reason(d, p)})
+    # -var stop_eroded F (in.shear): the run ended once M_e >= F; what came before is the
+    # full run's, so only M_e at the end, the curves and the cluster count stop there
+    row["ended_eroded"] = bool(row["stop_eroded"] > 0 and row["Me_end"] >= row["stop_eroded"])
     for m in MODES:
         f = r[f"K_{m}_ti"]
         row[f"K{m}"], row[f"K{m}_err"] = float(f.slope), float(f.slope_err)
@@ -343,7 +347,9 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
          f"half the members were eroded; M_b read as '{rows[0]['Mb_reading'] if rows else '?'}', "
          f"M_g with '{rows[0]['Mg_reading'] if rows else '?'}'; I and t_i at the shear rate "
          f"'{gdot}' (tools/shear_rate.py), the nominal v/h values in brackets. "
-         "The study's law is evaluated at each run's own I and ξ.", ""]
+         "The study's law is evaluated at each run's own I and ξ. A run given `-var stop_eroded F` "
+         "ended at the first analysis where M_e ≥ F ('M_e end' gives the strain); its samples up "
+         "to there are the full run's.", ""]
     L += ["## Point by point", "",
           "| run | scene | I [nominal] | ξ | fit to | K_g t_i | law | ratio | K_b t_i | law | ratio | K_e t_i | law | ratio | M_e end |",
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -354,7 +360,7 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
             y, law = r[f"K{m}"], r[f"law_{m}"]
             c += [fmt(y, y * r["_rel"][m] if math.isfinite(r["_rel"][m]) else r[f"K{m}_err"]),
                   fmt(law), fmt(y / law) if law > 0 else "–"]
-        c.append(f"{r['Me_end']:.3f}")
+        c.append(f"{r['Me_end']:.3f}" + (f" (ended at strain {r['strain_end']:.3g})" if r["ended_eroded"] else ""))
         L.append("| " + " | ".join(c) + " |")
     for r in rows:
         if r["stopped"]:
@@ -449,7 +455,8 @@ def plot_curves(d, rows):
                 ax.plot(r["curve"]["strain"], r["curve"][k], color=ci[r["I_target"]], lw=1.2,
                         ls="-" if r["perturb"] == 0 else ":",
                         label=f"{r['name']}: I = {r['I_target']:g}, ξ = {r['xi']:.1f}"
-                        + (f" (stopped at {r['strain_end']:.2g})" if r["stopped"] else ""))
+                        + (f" (stopped at {r['strain_end']:.2g})" if r["stopped"] else "")
+                        + (f" (ended, M_e ≥ {r['stop_eroded']:g})" if r["ended_eroded"] else ""))
                 if r["end"] < r["strain_end"]:
                     # where the fits end: half the members eroded
                     ax.axvline(r["end"], color=ci[r["I_target"]], lw=0.8, ls="--")

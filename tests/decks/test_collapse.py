@@ -158,5 +158,60 @@ class SizeFactorAndFate(unittest.TestCase):
                          ("disperses at once", False))
 
 
+class EndedEroded(unittest.TestCase):
+    """A run ended by -var stop_eroded F (in.shear) is the full run cut at the first
+    analysis where M_e >= F (tests/decks/test_sweep.py checks that with LAMMPS).  Cut so,
+    the committed paper-size run a2 must give the same rates, shear rate and contact
+    forces as in full, and only its end (M_e, strain) moves."""
+
+    def test_cut_run_gives_the_full_rates(self):
+        import gzip
+        import shutil
+        import numpy as np
+        src = os.path.join(SRC, "examples", "agglomerate-shear", "sweeps", "collapse")
+        if not os.path.isfile(os.path.join(src, "a2", "series.dat.gz")):
+            self.skipTest("the committed run a2 is not there")
+        line = [l for l in open(os.path.join(src, "points.txt")) if l.startswith("a2 ")][0].strip()
+        with gzip.open(os.path.join(src, "a2", "series.dat.gz"), "rt") as f:
+            text = f.read().splitlines()
+        head = [l for l in text if l.startswith("#")]
+        body = [l for l in text if not l.startswith("#")]
+        me = head[-1][1:].split().index("v_Me")
+        cut = next(k for k, l in enumerate(body) if float(l.split()[me]) >= 0.99)
+        stop = int(body[cut].split()[0])
+        self.assertLess(cut + 1, len(body))
+        with open(os.path.join(src, "a2", "profile.dat")) as f:
+            prof = f.read().splitlines()
+        kept, on = [], True
+        for l in prof:
+            w = l.split()
+            if not l.startswith("#") and len(w) == 3:      # a window's header: step n total
+                on = int(w[0]) <= stop
+            if on:
+                kept.append(l)
+        with tempfile.TemporaryDirectory() as d:
+            for name, rows, extra in (("full", body, ""), ("cut", body[:cut + 1], " -var stop_eroded 0.99")):
+                os.makedirs(os.path.join(d, name))
+                with gzip.open(os.path.join(d, name, "series.dat.gz"), "wt") as g:
+                    g.write("\n".join(head + rows) + "\n")
+                with open(os.path.join(d, name, "profile.dat"), "w") as g:
+                    g.write("\n".join(prof if name == "full" else kept) + "\n")
+                with open(os.path.join(d, name, "done"), "w") as g:
+                    g.write("1\n")
+            with open(os.path.join(d, "points.txt"), "w") as g:
+                g.write("# test\n" + line.replace("a2 ", "full ", 1).replace("-var out a2", "-var out full") + "\n")
+                g.write(line.replace("a2 ", "cut ", 1).replace("-var out a2", "-var stop_eroded 0.99 -var out cut") + "\n")
+            pts = collapse.read_points(d)
+            full, short = (collapse.analyse_point(d, p) for p in pts)
+        self.assertFalse(full["ended_eroded"])
+        self.assertTrue(short["ended_eroded"])
+        self.assertGreaterEqual(short["Me_end"], 0.99)
+        self.assertLess(short["strain_end"], full["strain_end"])
+        self.assertEqual(short["end"], full["end"])         # both fits end before half eroded
+        for k in ("Kg", "Kb", "Ke", "Kg_err", "Kb_err", "Ke_err", "I", "I_nominal", "xi",
+                  "gdot_ratio", "Fn", "Ft", "r2_g", "r2_b", "dispersed", "dMe_max"):
+            self.assertEqual(short[k], full[k], k)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -175,6 +175,55 @@ class Sweep(unittest.TestCase):
         frames = lambda f: text(f).splitlines().count("ITEM: TIMESTEP")
         self.assertEqual(frames(os.path.join(ref, "p1", "scene.dump")), frames(os.path.join(out, "scene.dump")))
 
+    def test_stop_when_eroded(self):
+        """-var stop_eroded F (in.shear) ends a point at the first analysis where M_e >= F,
+        as a finished point: rc 0, no checkpoint left, and its series is the full run's,
+        sample by sample, up to that analysis.  The scene: the tiny agglomerate at xi = 0.25,
+        I = 0.15, which loses members within strain 3; F is the M_e of its first loss."""
+        import re
+        import numpy as np
+        d = os.path.join(self.wd, "eroded")
+        os.makedirs(d)
+        common = (f"-var size tiny -var images 0 -var Mevery 200 -var I_target 0.15 "
+                  f"-var gamma_s 0.0134 -var strain 3 -var bed {os.path.join(self.wd, 'agg.restart')}")
+
+        def run(name, extra, line):
+            with open(os.path.join(d, "points.txt"), "a") as f:
+                f.write(f"{name} {common} {extra} -var out {name}\n")
+            p = subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, str(line)],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN,
+                                        CHECKPOINT="20000"))
+            self.assertEqual(p.returncode, 0, p.stdout[-3000:])
+            path = os.path.join(d, name, "series.dat")
+            with open(path) as f:
+                names = [l for l in f if l.startswith("# TimeStep")][0][1:].split()
+            return p.stdout, {n: c for n, c in zip(names, np.loadtxt(path, comments="#", ndmin=2).T)}
+
+        _, full = run("full", "", 1)
+        lost = full["v_Me"][full["v_Me"] > 0]
+        self.assertGreater(len(lost), 0, "the tiny agglomerate at xi = 0.25 lost no member: "
+                                         "the test has no erosion to stop at")
+        # half a member below the first loss (the series holds M_e to 6 digits only)
+        n0 = float(full["v_Nwet0"][0])
+        F = f"{(round(float(lost[0]) * n0) - 0.5) / n0:.12g}"
+        out, cut = run("cut", f"-var stop_eroded {F}", 2)
+        first = int(np.argmax(full["v_Me"] >= float(F)))
+        self.assertEqual(full["v_Me"][first], lost[0])
+        self.assertEqual(len(cut["TimeStep"]), first + 1)
+        self.assertLess(first + 1, len(full["TimeStep"]))       # it did end early
+        for k in full:
+            np.testing.assert_array_equal(cut[k], full[k][:first + 1], err_msg=k)
+        with open(os.path.join(d, "cut", "log.lammps")) as f:
+            log = f.read()
+        m = re.search(r"^STAGE shear ended at step (\d+) of (\d+): M_e = ", log, re.M)
+        self.assertIsNotNone(m, log[-2000:])
+        self.assertEqual(int(m.group(1)), int(cut["TimeStep"][-1]))
+        # lines the deck prints (the echo of its commands holds the same words inside them)
+        self.assertIsNotNone(re.search(r"^STAGE shear done", log, re.M))
+        self.assertIsNone(re.search(r"^STAGE shear stopped", log, re.M))
+        self.assertEqual([f for f in os.listdir(os.path.join(d, "cut")) if f.startswith("checkpoint")], [])
+
 
 class FitWindow(unittest.TestCase):
     """fixed_time.py's window "before half eroded" on a synthetic run whose erosion grows
