@@ -103,8 +103,8 @@ class Sweep(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stdout[-3000:])
         self.analyse(d, 1)
 
-    def run_point(self, d, **env):
-        return subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, "1"],
+    def run_point(self, d, line=1, **env):
+        return subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, str(line)],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                               env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, **env))
 
@@ -190,24 +190,21 @@ class Sweep(unittest.TestCase):
         def run(name, extra, line):
             with open(os.path.join(d, "points.txt"), "a") as f:
                 f.write(f"{name} {common} {extra} -var out {name}\n")
-            p = subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, str(line)],
-                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN,
-                                        CHECKPOINT="20000"))
+            p = self.run_point(d, line, CHECKPOINT="20000")
             self.assertEqual(p.returncode, 0, p.stdout[-3000:])
             path = os.path.join(d, name, "series.dat")
             with open(path) as f:
                 names = [l for l in f if l.startswith("# TimeStep")][0][1:].split()
-            return p.stdout, {n: c for n, c in zip(names, np.loadtxt(path, comments="#", ndmin=2).T)}
+            return {n: c for n, c in zip(names, np.loadtxt(path, comments="#", ndmin=2).T)}
 
-        _, full = run("full", "", 1)
+        full = run("full", "", 1)
         lost = full["v_Me"][full["v_Me"] > 0]
         self.assertGreater(len(lost), 0, "the tiny agglomerate at xi = 0.25 lost no member: "
                                          "the test has no erosion to stop at")
         # half a member below the first loss (the series holds M_e to 6 digits only)
         n0 = float(full["v_Nwet0"][0])
         F = f"{(round(float(lost[0]) * n0) - 0.5) / n0:.12g}"
-        out, cut = run("cut", f"-var stop_eroded {F}", 2)
+        cut = run("cut", f"-var stop_eroded {F}", 2)
         first = int(np.argmax(full["v_Me"] >= float(F)))
         self.assertEqual(full["v_Me"][first], lost[0])
         self.assertEqual(len(cut["TimeStep"]), first + 1)
