@@ -20,6 +20,8 @@ dir=$1; line=$2; NP=${NP:-1}
 if [ -f "$LAMMPS_ENV" ]; then . "$LAMMPS_ENV"; fi
 LMP=${CAPILLARY_LMP:-${LMP:-lmp}}
 PLUGIN=${CAPILLARY_PLUGIN:-$PLUGIN_BUILD/capillaryplugin.so}
+# absolute: LAMMPS runs in the point's own copy of the decks (below)
+case $PLUGIN in /*) ;; *) PLUGIN=$PWD/$PLUGIN ;; esac
 spec=$(grep -v '^#' "$dir/points.txt" | sed -n "${line}p")
 [ -n "$spec" ] || { echo "run-point: no line $line in $dir/points.txt" >&2; exit 1; }
 name=${spec%% *}; vars=${spec#* }
@@ -37,7 +39,7 @@ done
 vars="${words[*]}"
 out=$sweepdir/$name
 if [ "${DRYRUN:-0}" = 1 ]; then
-  echo "run-point: $name: $LMP -in in.shear -var plugin $PLUGIN $vars (in $here/examples/agglomerate-shear)"
+  echo "run-point: $name: $LMP -in in.shear -var plugin $PLUGIN $vars (in $out/.deck, a copy of $here/examples/agglomerate-shear's decks)"
   exit 0
 fi
 # the prepared bed must exist (beds are not committed: the sweep's README says how each
@@ -73,9 +75,16 @@ if [ -n "$best" ]; then
   resume=1; log=$out/log.$bstep.lammps
   echo "run-point: $name continues from step $bstep ($(basename "$best"))"
 fi
+# LAMMPS reads its input a line at a time while it runs, so a deck edited during a sweep
+# would change (or break) the points that are running: each invocation runs a private
+# copy of the scene's decks, taken when it starts, in DIR/NAME/.deck
+scene=$here/examples/agglomerate-shear
+rm -rf "$out/.deck.new"; mkdir "$out/.deck.new"
+cp "$scene"/in.* "$scene"/*.in "$out/.deck.new/"
+rm -rf "$out/.deck"; mv "$out/.deck.new" "$out/.deck"
 cmd=("$LMP" -in in.shear -var plugin "$PLUGIN" -log "$log")
 [ "$NP" -gt 1 ] && cmd=(mpirun --allow-run-as-root --oversubscribe -np "$NP" "${cmd[@]}")
-cd "$here/examples/agglomerate-shear"
+cd "$out/.deck"
 screen=$out/screen; [ "$resume" = 1 ] && screen=$out/screen.$bstep
 # shellcheck disable=SC2086
 OMP_NUM_THREADS=1 "${cmd[@]}" $vars -var resume "$resume" -var checkpoint "${CHECKPOINT:-0}" \
@@ -88,5 +97,5 @@ grep -q '^STAGE shear done' "$log" || { tail -20 "$screen"; exit 1; }
 if [ "$resume" = 1 ]; then
   python3 "$here/tools/join_parts.py" "$out"
 fi
-rm -f "$out"/checkpoint.[abc].restart "$out/resume.restart" "$out/.check.in"
+rm -rf "$out"/checkpoint.[abc].restart "$out/resume.restart" "$out/.check.in" "$out/.deck"
 echo "run-point: $name done ($out)"

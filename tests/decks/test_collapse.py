@@ -171,7 +171,8 @@ class EndedEroded(unittest.TestCase):
         src = os.path.join(SRC, "examples", "agglomerate-shear", "sweeps", "collapse")
         if not os.path.isfile(os.path.join(src, "a2", "series.dat.gz")):
             self.skipTest("the committed run a2 is not there")
-        line = [l for l in open(os.path.join(src, "points.txt")) if l.startswith("a2 ")][0].strip()
+        with open(os.path.join(src, "points.txt")) as f:
+            line = [l for l in f if l.startswith("a2 ")][0].strip()
         with gzip.open(os.path.join(src, "a2", "series.dat.gz"), "rt") as f:
             text = f.read().splitlines()
         head = [l for l in text if l.startswith("#")]

@@ -175,6 +175,49 @@ class Sweep(unittest.TestCase):
         frames = lambda f: text(f).splitlines().count("ITEM: TIMESTEP")
         self.assertEqual(frames(os.path.join(ref, "p1", "scene.dump")), frames(os.path.join(out, "scene.dump")))
 
+    def test_deck_edited_while_running(self):
+        """LAMMPS reads its input a line at a time while it runs: a point runs a private copy
+        of the decks, so that a deck edited while the point runs changes nothing in it.  The
+        scripts and decks are copied to a folder of the test's own, whose in.shear signals
+        (a file) and waits 3 s before its shear run; meanwhile a line is appended to that
+        in.shear.  Read from the file being edited, the line would be run after the deck's
+        last line."""
+        tree = os.path.join(self.wd, "tree")
+        shutil.copytree(os.path.join(SRC, "tools"), os.path.join(tree, "tools"),
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        scene = os.path.join(tree, "examples", "agglomerate-shear")
+        os.makedirs(scene)
+        for f in os.listdir(SCENE):
+            if f.startswith("in.") or f.endswith(".in"):
+                shutil.copy(os.path.join(SCENE, f), scene)
+        deck = os.path.join(scene, "in.shear")
+        with open(deck) as f:
+            text = f.read()
+        run = "\nrun             ${nrun}\n"
+        self.assertEqual(text.count(run), 1, "in.shear's shear run line changed: update this test")
+        with open(deck, "w") as f:
+            f.write(text.replace(run, "\nshell touch ${out}/ready\nshell sleep 3" + run))
+        d = self.points("edited", n_I=1)
+        ready = os.path.join(d, "p1", "ready")
+        p = subprocess.Popen(["bash", os.path.join(tree, "tools", "run-point.sh"), d, "1"],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN))
+        import time
+        t0 = time.time()
+        while p.poll() is None and not os.path.exists(ready) and time.time() - t0 < 600:
+            time.sleep(0.02)
+        with open(deck, "a") as f:
+            f.write('print "DECK EDITED WHILE RUNNING"\n')
+        out = p.communicate(timeout=900)[0]
+        self.assertTrue(os.path.exists(ready), "the point never reached its shear run: " + out[-2000:])
+        self.assertEqual(p.returncode, 0, out[-3000:])
+        with open(os.path.join(d, "p1", "log.lammps")) as f:
+            log = f.read()
+        self.assertIn("STAGE shear done", log)
+        self.assertFalse("DECK EDITED WHILE RUNNING" in log,
+                         "the point ran the line appended to its deck while it ran")
+        self.assertFalse(os.path.exists(os.path.join(d, "p1", ".deck")), "a finished point keeps its copy")
+
     def test_stop_when_eroded(self):
         """-var stop_eroded F (in.shear) ends a point at the first analysis where M_e >= F,
         as a finished point: rc 0, no checkpoint left, and its series is the full run's,
