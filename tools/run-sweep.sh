@@ -14,6 +14,9 @@
 # (tools/collapse.py); delete that file to run the point again from the start.
 # Run one runner per DIR at a time; KEEP_CLAIMS=1 adds workers to a runner that is
 # already going (its claims are kept, so the new workers take other points).
+# COMMIT=1 commits each finished point (NAME/done, series.dat.gz, profile.dat) as it
+# finishes, alone in its own commit (DIR in a git clone): work staged meanwhile stays
+# staged, outside it.
 #   bash tools/run-sweep.sh DIR [JOBS]
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,6 +25,21 @@ claims="$dir/.claims"
 [ "${KEEP_CLAIMS:-0}" = 1 ] || rm -rf "$claims"    # claims of a runner that was stopped
 mkdir -p "$claims"
 n=$(grep -vc '^#' "$dir/points.txt")
+commit_point() {
+  local name=$1 try files=("$1/done" "$1/series.dat.gz")
+  [ -f "$dir/$name/profile.dat" ] && files+=("$name/profile.dat")
+  for try in 1 2 3 4 5 6; do
+    # 'commit -- paths' takes those paths only; a failure is most likely the other
+    # worker's commit holding the index lock: wait and try again
+    if (cd "$dir" && git add -- "${files[@]}" &&
+        git commit -q -m "$(basename "$dir"): $name done in $(cat "$dir/$name/done") s (tools/run-sweep.sh)" \
+          -- "${files[@]}"); then
+      echo "run-sweep: $name committed"; return 0
+    fi
+    sleep $((try * 2))
+  done
+  echo "run-sweep: $name: the commit failed (its files are in $dir/$name)"
+}
 worker() {
   local line name
   for line in $(seq 1 "$n"); do
@@ -41,6 +59,7 @@ worker() {
       gzip -f "$dir/$name/series.dat"
       mv "$dir/$name/elapsed" "$dir/$name/done"
       echo "run-sweep: $name done in $(cat "$dir/$name/done") s"
+      [ "${COMMIT:-0}" = 1 ] && commit_point "$name"
     elif [ "$rc" = 3 ]; then
       echo "run-sweep: $name stopped, resumable: $(tail -1 "$claims/$name/out")"
     else

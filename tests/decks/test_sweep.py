@@ -108,6 +108,43 @@ class Sweep(unittest.TestCase):
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                               env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, **env))
 
+    def test_runner(self):
+        """tools/run-sweep.sh with 2 workers runs each point once, compresses its series and
+        writes its wall seconds to done; with COMMIT=1 each finished point is one commit of
+        its own files only (a file staged beforehand stays staged, outside them); started
+        again, it runs nothing."""
+        d = self.points("runner", n_I=2)
+        git = lambda *a: subprocess.run(["git", "-C", d, *a], stdout=subprocess.PIPE,
+                                        stderr=subprocess.STDOUT, text=True)
+        self.assertEqual(git("init", "-q").returncode, 0)
+        git("config", "user.email", "test@example.org"); git("config", "user.name", "test")
+        git("add", "points.txt"); git("commit", "-qm", "points")
+        with open(os.path.join(d, "notes.txt"), "w") as f:
+            f.write("staged, not a point's\n")
+        git("add", "notes.txt")
+        env = dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, COMMIT="1")
+        runner = ["bash", os.path.join(SRC, "tools", "run-sweep.sh"), d, "2"]
+        p = subprocess.run(runner, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        self.assertEqual(p.returncode, 0, p.stdout[-3000:])
+        self.assertIn("run-sweep: 0 of 2 points not finished", p.stdout, p.stdout[-3000:])
+        for name in ("p1", "p2"):
+            self.assertEqual(p.stdout.count(f"run-sweep: {name} done in "), 1, p.stdout)
+            with open(os.path.join(d, name, "done")) as f:
+                self.assertGreaterEqual(int(f.read()), 0)
+            self.assertTrue(os.path.exists(os.path.join(d, name, "series.dat.gz")))
+            self.assertFalse(os.path.exists(os.path.join(d, name, "series.dat")))
+        log = git("log", "--format=@@%s", "--name-only").stdout
+        commits = [[l for l in c.split("\n") if l] for c in log.split("@@")[1:]]
+        points = {c[0].split(": ")[1].split()[0]: sorted(c[1:]) for c in commits if "done in" in c[0]}
+        self.assertEqual(points, {n: [f"{n}/done", f"{n}/profile.dat", f"{n}/series.dat.gz"]
+                                  for n in ("p1", "p2")}, log)
+        self.assertEqual(git("diff", "--cached", "--name-only").stdout.split(), ["notes.txt"])
+        head = git("rev-parse", "HEAD").stdout
+        again = subprocess.run(runner, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        self.assertEqual(again.returncode, 0, again.stdout)
+        self.assertNotIn("done in", again.stdout)
+        self.assertEqual(git("rev-parse", "HEAD").stdout, head)
+
     def test_stop_and_continue(self):
         """A point stopped after MAXSTEPS (a batch limit) whose newest checkpoint was cut
         short (killed while writing) continues from the newest complete one; the joined
