@@ -16,9 +16,15 @@ did not run as passed.  Here:
 
 Expected failures (unittest.expectedFailure: a known bug, named in a comment at the
 test) count as passes, and are listed at the end of the output.
+
+The module's temporary folders (tempfile.mkdtemp, the tests' working directories) go into
+one folder of its own, removed when every test passed and kept, with its path printed,
+when one did not (or when CAPILLARY_KEEP=1), so that repeated runs do not fill /tmp.
 """
 import os
+import shutil
 import sys
+import tempfile
 import unittest
 
 SKIP_RC = 77
@@ -49,8 +55,17 @@ def main(argv):
         return 2
     module = argv[1]
     sys.path.insert(0, HERE)
+    # Python's own temporary folders only: the children (LAMMPS, mpirun) keep TMPDIR, as
+    # Open MPI puts its sockets there and a long path would break them
+    work = tempfile.mkdtemp(prefix=f"captest-{module}-")
+    tempfile.tempdir = work
     suite = unittest.defaultTestLoader.loadTestsFromName(module)
     result = unittest.TextTestRunner(verbosity=2, stream=sys.stdout).run(suite)
+    tempfile.tempdir = None
+    if result.wasSuccessful() and os.environ.get("CAPILLARY_KEEP", "") in ("", "0"):
+        shutil.rmtree(work, ignore_errors=True)
+    else:
+        print(f"the test files are kept in {work}")
     sys.stdout.flush()
     for test, _ in result.expectedFailures:
         print(f"EXPECTED FAILURE (a known bug, see the test's comment): {test.id()}")
