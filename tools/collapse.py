@@ -214,9 +214,13 @@ def fit_alpha(rows, m, suffix=""):
     alpha = BETA[m] * cI / cx
     # d alpha = beta (dcI / cx - cI dcx / cx^2)
     g = np.array([0.0, BETA[m] / cx, -BETA[m] * cI / cx ** 2])
+    # the raw rate K = K t_i / t_i with 1/t_i = gdot = I / (<d> sqrt(rho/sigma_p)), fixed
+    # sigma_p, rho, <d>: K ~ I^(1 + c_I) xi^c_xi (SPEC 7: "K_g grows about linearly with I;
+    # K_e and K_b grow faster than linearly", "decrease with xi")
     return {"alpha": float(alpha), "alpha_err": float(math.sqrt(g @ cov @ g)),
             "n": float(BETA[m] * cx), "n_err": float(math.sqrt(cov[2, 2])), "npoints": len(y),
-            "chi2_red": chi2}
+            "chi2_red": chi2, "raw_I": float(1.0 + cI), "raw_I_err": float(math.sqrt(cov[1, 1])),
+            "raw_xi": float(cx), "raw_xi_err": float(math.sqrt(cov[2, 2]))}
 
 
 def nominal_xi_I(r):
@@ -419,18 +423,22 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
                                     f"{r['Fn']:.2f}", f"{r['Ft']:.2f}"]) + " |")
     L += ["", "## α fitted per scene", "",
           "ln K t_i = c0 + c_I ln I + c_ξ ln ξ, α = β c_I / c_ξ (β = +1 for g, b; −1 for e, eroding runs "
-          "only); the study: α_g = α_b = 1, α_e = 1/4.", "",
-          "| scene | mode | α (measured γ̇) | n | α (nominal) | points |", "|---|---|---|---|---|---|"]
+          "only); the study: α_g = α_b = 1, α_e = 1/4. The raw rate K = K t_i γ̇ (γ̇ ∝ I at fixed σ_p, ρ, "
+          "⟨d⟩) then goes as I^(1 + c_I) ξ^c_ξ: the study saw K_g grow about linearly with I, K_b and K_e "
+          "faster, and every K fall with ξ (SPEC §7).", "",
+          "| scene | mode | α (measured γ̇) | n | α (nominal) | raw K: I exponent | raw K: ξ exponent | points |",
+          "|---|---|---|---|---|---|---|---|"]
     for key in scenes:
         for m in MODES:
             f, fnom = fits.get((key, m)), fits.get((key, m + "_nominal"))
             if f is None and fnom is None:
-                L.append(f"| {scene_label(key)} | {m} | too few points | | | |")
+                L.append(f"| {scene_label(key)} | {m} | too few points | | | | | |")
                 continue
             L.append(f"| {scene_label(key)} | {m} | " + (fmt(f["alpha"], f["alpha_err"]) if f else "–")
                      + " | " + (fmt(f["n"], f["n_err"]) if f else "–") + " | "
                      + (fmt(fnom["alpha"], fnom["alpha_err"]) if fnom else "–") + " | "
-                     + str(f["npoints"] if f else fnom["npoints"]) + " |")
+                     + (fmt(f["raw_I"], f["raw_I_err"]) + " | " + fmt(f["raw_xi"], f["raw_xi_err"]) if f else "– | –")
+                     + " | " + str(f["npoints"] if f else fnom["npoints"]) + " |")
     with open(os.path.join(d, "results", "collapse.md"), "w") as fh:
         fh.write("\n".join(L) + "\n")
 

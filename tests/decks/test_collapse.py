@@ -112,6 +112,9 @@ class AlphaAndVerdict(unittest.TestCase):
             f = collapse.fit_alpha(self.synthetic(alpha, -0.7), "g")
             self.assertAlmostEqual(f["alpha"], alpha, places=9)
             self.assertAlmostEqual(f["n"], -0.7, places=9)
+            # K t_i = A (I^alpha xi)^n, so the raw rate K ~ K t_i I goes as I^(1 + alpha n) xi^n
+            self.assertAlmostEqual(f["raw_I"], 1.0 - 0.7 * alpha, places=9)
+            self.assertAlmostEqual(f["raw_xi"], -0.7, places=9)
 
     def test_verdict(self):
         # alpha = 1: the pair at equal xi*I has equal rates, residual 0
