@@ -99,14 +99,18 @@ class Sweep(unittest.TestCase):
         d = self.points("jobs", n_I=1, n_xi=1)
         p = subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, "1"],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN))
+                           env=self.tool_env())
         self.assertEqual(p.returncode, 0, p.stdout[-3000:])
         self.analyse(d, 1)
+
+    def tool_env(self, **env):
+        """The environment of tools/run-point.sh and run-sweep.sh: the tested LAMMPS and plugin."""
+        return dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, **env)
 
     def run_point(self, d, line=1, **env):
         return subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, str(line)],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, **env))
+                              env=self.tool_env(**env))
 
     def test_runner(self):
         """tools/run-sweep.sh with 2 workers runs each point once, compresses its series and
@@ -122,7 +126,7 @@ class Sweep(unittest.TestCase):
         with open(os.path.join(d, "notes.txt"), "w") as f:
             f.write("staged, not a point's\n")
         git("add", "notes.txt")
-        env = dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, COMMIT="1")
+        env = self.tool_env(COMMIT="1")
         runner = ["bash", os.path.join(SRC, "tools", "run-sweep.sh"), d, "2"]
         p = subprocess.run(runner, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
         self.assertEqual(p.returncode, 0, p.stdout[-3000:])
@@ -238,7 +242,7 @@ class Sweep(unittest.TestCase):
         ready = os.path.join(d, "p1", "ready")
         p = subprocess.Popen(["bash", os.path.join(tree, "tools", "run-point.sh"), d, "1"],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             env=dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN))
+                             env=self.tool_env())
         import time
         t0 = time.time()
         while p.poll() is None and not os.path.exists(ready) and time.time() - t0 < 600:
