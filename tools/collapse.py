@@ -27,9 +27,15 @@ alpha fitted from the points of one scene: ln y = c0 + c_I ln I + c_xi ln xi by 
 least squares, alpha = beta c_I / c_xi (beta = +1 for g and b, -1 for e, eroding points
 only for e), its error by propagation of the fit's covariance.
 
+Twins (twin_table): a run with bridge formation on contact, or with k_n other than 10^5,
+beside the runs of the same point that have the collapse test's scene (formation none,
+k_n 10^5; all realisations), each group fitted again over one window (to its earliest
+end): K t_i of the twin over the mean of the references, what re-formation and stiffness do
+(issue 22: "the same pair run with formation on contact", "one stiffness check").
+
     /usr/bin/python3 tools/collapse.py DIR [--gdot agg|central|whole|nominal] [--scatter FITS]
 writes DIR/results/collapse.md, collapse.json, curves.png (M against strain, the study's
-figures 3 and 4) and pairs.png.  collapse.md also holds the size factor (each paper-size
+figures 3 and 4), pairs.png and twins.png (each twin beside its references).  collapse.md also holds the size factor (each paper-size
 run's K t_i over the reduced run's at the same point, size_factors) and SPEC 7 run by run
 (fate, lumps, clusters, linearity of M_g and M_b, dry-wet forces).
 """
@@ -110,15 +116,17 @@ def stopped_reason(d, p):
         return f.read().strip() or "stopped before its end"
 
 
-def analyse_point(d, p, start=1.0, window="half"):
+def analyse_point(d, p, start=1.0, window="half", end_at=None):
     """One run's rates from strain `start` to its end, or (window 'half') to the last
     sample before half its members are eroded: a straight line through a run that ends
     eroded away measures the run's length, not a rate (fixed_time.py, 'before half
-    eroded')."""
+    eroded').  end_at: end there at the latest (twins compares runs over one window)."""
     run = os.path.join(d, p["name"])
     path = os.path.join(run, "series.dat")
     series = agg_analysis.read_series(path if os.path.exists(path) else path + ".gz")
     end = fixed_time.half_eroded(series, start) if window == "half" else None
+    if end_at is not None:
+        end = min(end if end is not None else float(series["strain_now"][-1]), end_at)
     r = agg_analysis.analyse(run, start=start, end=end, series=series)
     row = dict(p)
     row.pop("vars")
@@ -142,7 +150,17 @@ def analyse_point(d, p, start=1.0, window="half"):
         row[f"K{m}_nominal_err"] = float(getattr(fn, "slope_err", f.slope_err))
         row[f"law_{m}"] = study_law(m, row["I"], row["xi"])
         row[f"law_{m}_nominal"] = study_law(m, row["I_nominal"], row["xi"])
+    for x in agg_analysis.MB_READINGS:
+        f = r.get(f"K_b_{x}_ti")
+        row[f"Kb_{x}"] = float(f.slope) if f else math.nan
+        row[f"Kb_{x}_err"] = float(f.slope_err) if f else math.nan
     s = r["series"]
+    # over the fit window: bridges formed after the start per initial bond (formation
+    # 'contact' only) and the members eroded at the window's end
+    w = agg_analysis.steady(s, r["start"], row["end"])
+    k = int(np.nonzero(w)[0][-1]) if np.any(w) else len(s["Me"]) - 1
+    row["formed_end"] = float(s["Bform"][k] / s["B0"][k]) if "Bform" in s and s["B0"][k] > 0 else 0.0
+    row["Me_window_end"] = float(s["Me"][k])
     # SPEC 7, run by run: its fate, lumps (the largest rise of M_e between two analyses:
     # fix agglomerate drains a fragment at once), clusters of wet particles, linearity of
     # M_g and M_b over the fit window, dry-wet contact force in sigma_p <d>^2
@@ -286,6 +304,71 @@ def size_factors(rows):
     return out
 
 
+# what the issue's collapse test uses, the reference twins are compared with: no bridge
+# formation after the start, the reduced k_n of the sweeps (issue 22: "the same pair run
+# with formation on contact", "one stiffness check at k_n = 10^6")
+TWIN_REF = {"formation": "none", "kn": 1e5}
+
+
+def twins(rows, vary):
+    """[(run, [reference runs])]: each run of perturb 0 whose `vary` ('formation' or 'kn')
+    is not TWIN_REF's, beside every run (all realisations) of the same size, point
+    (I_target, gamma_s) and other scene variable that has the reference value."""
+    other = "kn" if vary == "formation" else "formation"
+    out = []
+    for p in sorted((r for r in rows if r[vary] != TWIN_REF[vary] and r["perturb"] == 0),
+                    key=lambda r: r["name"]):
+        refs = [q for q in rows if q[vary] == TWIN_REF[vary] and q["size"] == p["size"]
+                and q[other] == p[other] and q["I_target"] == p["I_target"]
+                and q["gamma_s"] == p["gamma_s"]]
+        if refs:
+            out.append((p, sorted(refs, key=lambda r: r["perturb"])))
+    return out
+
+
+def twin_factor(y, e, ys, es, s):
+    """(ratio, relative error) of a rate y (slope error e) over the mean of the reference
+    rates ys (slope errors es), or None when a rate is not positive.  s: the relative sd of
+    one run's rate over realisations, taken to hold for both scenes; the mean of n
+    references carries s / sqrt(n), the one run s."""
+    ys, es = np.asarray(ys, float), np.asarray(es, float)
+    if y <= 0 or np.any(ys <= 0):
+        return None
+    n, ym = len(ys), float(np.mean(ys))
+    e_ref = float(np.sqrt(np.sum(es ** 2))) / n / ym
+    return y / ym, math.sqrt((e / y) ** 2 + e_ref ** 2 + s ** 2 * (1.0 + 1.0 / n))
+
+
+def twin_table(d, rows, vary, scatter, model, start=1.0, window="half"):
+    """twins(rows, vary), each group analysed again over one window, from `start` to the
+    earliest end of its runs (a run stopped early, or half eroded sooner, sets it for all):
+    [(run, refs, common end, {m or 'b_<reading>': twin_factor or None})].  The scatter is
+    the reference scene's measured one (realisation_scatter) or else the model's."""
+    metas = {p["name"]: p for p in read_points(d)}
+    out = []
+    for p, refs in twins(rows, vary):
+        E = min(r["end"] for r in [p] + refs)
+        again = [r if abs(r["end"] - E) < 1e-9 else
+                 dict(analyse_point(d, metas[r["name"]], start, window, end_at=E),
+                      _rel=r["_rel"]) for r in [p] + refs]
+        q, qs = again[0], again[1:]
+        f = {}
+        for m in MODES + tuple("b_" + x for x in agg_analysis.MB_READINGS):
+            key = "K" + m if len(m) == 1 else "Kb_" + m[2:]
+            sm = scatter.get(scene_key(refs[0]), {}).get(m[0])
+            if sm:
+                s = sm[0]
+            elif model and q[key] > 0:
+                a, rr = model[m[0]]
+                s = math.hypot(a, rr * q[key]) / q[key]
+            else:
+                s = 0.0
+            f[m] = twin_factor(q[key], q[key + "_err"], [r[key] for r in qs],
+                               [r[key + "_err"] for r in qs], s)
+        out.append((q, qs, E, f))
+    return out
+
+
 def fate(r, lump=observations.LUMP):
     """SPEC 7's first two observations for one run: 'disperses at once' (half the members
     lost before strain 1), 'survives' (M_e < 0.5 at its end), else 'erodes'; and whether a
@@ -344,7 +427,7 @@ def analyse_dir(d, scatter_model=None, start=1.0, window="half"):
     return rows, scatter, fits, verdicts, scenes
 
 
-def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
+def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model, tw=()):
     L = ["# The collapse test on ξ·I (issue 22)", "",
          f"Written by `tools/collapse.py`. Rates are slopes from strain {rows[0]['start'] if rows else 1:.3g} "
          f"to each run's end or, where it is given in the column 'fit to', to the last sample before "
@@ -405,6 +488,31 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model):
             c = [f"{p['name']} / {q['name']}", f"{p['I']:.3g} / {q['I']:.3g} [{p['I_nominal']:.3g}]",
                  f"{p['xi']:.3g}"]
             c += [fmt(f[m][0], f[m][0] * f[m][1]) if f[m] else "a rate ≤ 0" for m in MODES]
+            L.append("| " + " | ".join(c) + " |")
+    for vary, title, what in (("formation", "Bridge formation after the start: on contact / none",
+                               "formation on contact"),
+                              ("kn", "Stiffness: k_n = 10⁶ / 10⁵ N/m", "k_n")):
+        group = [t for t in tw if t[0] == vary]
+        if not group:
+            continue
+        L += ["", f"## {title}", "",
+              f"K t_i of the run with {what} over the mean of the reference runs (formation none, "
+              "k_n = 10⁵ N/m; all realisations) at the same point, every run fitted again over one "
+              "window, from strain " + f"{group[0][1][0]['start']:.3g}" + " to the earliest end of the group "
+              "(half eroded, or where a run stopped). Errors: the slope errors and the reference "
+              "scene's realisation scatter, taken to hold for both scenes (one run against the "
+              "mean of n). K_b by each reading of M_b; formed: bridges formed after the start "
+              "per initial bond, and M_e, at the window's end.", "",
+              "| run / references | I [nominal] | ξ | window | K_g | K_b | K_e | K_b every | K_b net "
+              "| formed | M_e at window end |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for _, (q, qs, E, f) in group:
+            c = [f"{q['name']} / " + ", ".join(r["name"] for r in qs),
+                 f"{q['I']:.3g} / {np.mean([r['I'] for r in qs]):.3g} [{q['I_nominal']:.3g}]",
+                 f"{q['xi']:.3g}", f"{q['start']:.3g}–{E:.3g}"]
+            c += [fmt(f[m][0], f[m][0] * f[m][1]) if f[m] else "a rate ≤ 0"
+                  for m in ("g", "b", "e", "b_every", "b_net")]
+            c += [f"{q['formed_end']:.2f} / " + ", ".join(f"{r['formed_end']:.2f}" for r in qs),
+                  f"{q['Me_window_end']:.3f} / " + ", ".join(f"{r['Me_window_end']:.3f}" for r in qs)]
             L.append("| " + " | ".join(c) + " |")
     L += ["", "## SPEC §7 run by run", "",
           "Fate: 'disperses at once' when half the members are lost before strain 1, "
@@ -513,6 +621,37 @@ def plot_pairs(d, rows, verdicts):
     plt.close(fig)
 
 
+def plot_twins(d, rows, tw):
+    """M_g, M_b and M_e against strain for each twin group (table 'Bridge formation',
+    'Stiffness'): the run beside its references (realisations dotted), the window's end."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    if not tw:
+        return
+    byname = {r["name"]: r for r in rows}
+    fig, axes = plt.subplots(len(tw), 3, figsize=(13, 3.2 * len(tw)), squeeze=False)
+    for i, (vary, (q, qs, E, _)) in enumerate(tw):
+        for j, (k, lab) in enumerate((("Mg", r"elongation $M_g$"), ("Mb", r"breakage $M_b$"),
+                                      ("Me", r"erosion $M_e$"))):
+            ax = axes[i][j]
+            for r, col in [(byname[q["name"]], "C3")] + [(byname[x["name"]], "C0") for x in qs]:
+                what = (f"formation {r['formation']}" if vary == "formation"
+                        else f"k_n = {r['kn']:.0e}".replace("e+0", "e") + " N/m")
+                ax.plot(r["curve"]["strain"], r["curve"][k], color=col, lw=1.2,
+                        ls="-" if r["perturb"] == 0 else ":",
+                        label=f"{r['name']}: {what}"
+                        + (f" (stopped at {r['strain_end']:.2g})" if r["stopped"] else ""))
+            ax.axvline(E, color="k", lw=0.8, ls="--")
+            ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
+            ax.set_ylabel(lab + " (–)")
+            ax.set_title(f"{q['size']}, I = {q['I_target']:g}, ξ = {q['xi']:.1f} (nominal I)", fontsize=9)
+        axes[i][0].legend(fontsize=7, title="dashed: end of the common fit window", title_fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "results", "twins.png"), dpi=100)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("dir")
@@ -535,12 +674,17 @@ def main(argv=None):
         print("collapse: no finished point in", a.dir)
         return 1
     os.makedirs(os.path.join(a.dir, "results"), exist_ok=True)
-    write_markdown(a.dir, rows, scatter, fits, verdicts, scenes, agg_analysis.GDOT, model is not None)
+    tw = [(vary, t) for vary in ("formation", "kn")
+          for t in twin_table(a.dir, rows, vary, scatter, model, a.start, a.window)]
+    write_markdown(a.dir, rows, scatter, fits, verdicts, scenes, agg_analysis.GDOT, model is not None, tw)
     plot_curves(a.dir, rows)
     plot_pairs(a.dir, rows, verdicts)
+    plot_twins(a.dir, rows, tw)
     out = {"rows": [{k: v for k, v in r.items() if k != "curve"} for r in rows],
            "pairs": verdicts,
-           "fits": {f"{scene_label(k)} {m}": f for (k, m), f in fits.items()}}
+           "fits": {f"{scene_label(k)} {m}": f for (k, m), f in fits.items()},
+           "twins": [{"vary": v, "run": q["name"], "refs": [r["name"] for r in qs], "window_end": E,
+                      "factors": f} for v, (q, qs, E, f) in tw]}
     with open(os.path.join(a.dir, "results", "collapse.json"), "w") as f:
         json.dump(out, f, indent=1, default=str)
     print(open(os.path.join(a.dir, "results", "collapse.md")).read())

@@ -1,6 +1,7 @@
 """tools/collapse.py without LAMMPS: the study's laws at the point the issue quotes, the
 pairing of points by scene and nominal xi*I, the fitted alpha of synthetic rates built with
-a known alpha, and the verdict of a pair that collapses and of one that does not."""
+a known alpha, the verdict of a pair that collapses and of one that does not, and the
+twins (formation on contact, k_n = 10^6) beside their reference runs over one window."""
 import math
 import os
 import sys
@@ -159,6 +160,75 @@ class SizeFactorAndFate(unittest.TestCase):
         self.assertEqual(collapse.fate(dict(base, Me_end=0.9, dMe_max=0.1)), ("erodes", True))
         self.assertEqual(collapse.fate(dict(base, dispersed=True, Me_end=1.0)),
                          ("disperses at once", False))
+
+
+class Twins(unittest.TestCase):
+    """The formation and stiffness checks of issue 22: which runs are compared, the ratio
+    and its error, and that every run of a group is fitted again over the group's window."""
+
+    def test_twins_pair_the_same_point(self):
+        def kn(r, k):
+            return dict(r, kn=k)
+        rows = [row("a1", 0.005, 4, 0.3, 0.2), row("fa1", 0.005, 4, 0.3, 0.2, formation="contact"),
+                row("a2", 0.02, 1, 0.3, 0.2), row("a2s2", 0.02, 1, 0.3, 0.2, perturb=2),
+                row("fa2", 0.02, 1, 0.3, 0.2, formation="contact"),
+                kn(row("k6a2", 0.02, 1, 0.3, 0.2), 1e6),
+                # no formation twin: the other size; and k6fa1 (k_n 1e6, contact) has no k_n 1e6
+                # run without formation, but fa1 is its stiffness twin
+                row("rfa2", 0.02, 1, 0.3, 0.2, size="reduced", formation="contact"),
+                kn(row("k6fa1", 0.005, 4, 0.3, 0.2, formation="contact"), 1e6)]
+        got = {p["name"]: [q["name"] for q in qs] for p, qs in collapse.twins(rows, "formation")}
+        self.assertEqual(got, {"fa1": ["a1"], "fa2": ["a2", "a2s2"]})
+        got = {p["name"]: [q["name"] for q in qs] for p, qs in collapse.twins(rows, "kn")}
+        self.assertEqual(got, {"k6a2": ["a2", "a2s2"], "k6fa1": ["fa1"]})
+
+    def test_twin_factor(self):
+        ratio, err = collapse.twin_factor(0.5, 0.05, [1.0, 1.2], [0.1, 0.1], 0.1)
+        self.assertAlmostEqual(ratio, 0.5 / 1.1, places=12)
+        e_ref = math.sqrt(0.02) / 2 / 1.1
+        self.assertAlmostEqual(err, math.sqrt(0.1 ** 2 + e_ref ** 2 + 0.01 * 1.5), places=12)
+        self.assertIsNone(collapse.twin_factor(0.5, 0.05, [1.0, 0.0], [0.1, 0.1], 0.1))
+        self.assertIsNone(collapse.twin_factor(0.0, 0.05, [1.0], [0.1], 0.1))
+
+    def test_group_fitted_over_one_window(self):
+        # the committed run a2 against itself cut at strain 2.5 (as if stopped there, with
+        # formation on contact): fitted over [1, 2.5] both, every ratio is 1 exactly; with
+        # a2's own window (to half eroded, 3.1) they would differ
+        import gzip
+        src = os.path.join(SRC, "examples", "agglomerate-shear", "sweeps", "collapse")
+        if not os.path.isfile(os.path.join(src, "a2", "series.dat.gz")):
+            self.skipTest("the committed run a2 is not there")
+        with open(os.path.join(src, "points.txt")) as f:
+            line = [l for l in f if l.startswith("a2 ")][0].strip()
+        with gzip.open(os.path.join(src, "a2", "series.dat.gz"), "rt") as f:
+            text = f.read().splitlines()
+        head = [l for l in text if l.startswith("#")]
+        body = [l for l in text if not l.startswith("#")]
+        sn = head[-1][1:].split().index("v_strain_now")
+        cut = [l for l in body if float(l.split()[sn]) <= 2.5]
+        with open(os.path.join(src, "a2", "profile.dat")) as f:
+            prof = f.read()
+        with tempfile.TemporaryDirectory() as d:
+            for name, rows, mark in (("a2", body, ("done", "1")), ("fa2", cut, ("stopped", "test."))):
+                os.makedirs(os.path.join(d, name))
+                with gzip.open(os.path.join(d, name, "series.dat.gz"), "wt") as g:
+                    g.write("\n".join(head + rows) + "\n")
+                with open(os.path.join(d, name, "profile.dat"), "w") as g:
+                    g.write(prof)
+                with open(os.path.join(d, name, mark[0]), "w") as g:
+                    g.write(mark[1] + "\n")
+            with open(os.path.join(d, "points.txt"), "w") as g:
+                g.write(line + "\n" + line.replace("a2 ", "fa2 ", 1).replace("formation none", "formation contact")
+                        .replace("-var out a2", "-var out fa2") + "\n")
+            rows, scatter, _, _, _ = collapse.analyse_dir(d)
+            self.assertGreater(rows[0]["end"], 3.0)             # a2's own window: to half eroded
+            self.assertNotAlmostEqual(rows[0]["Kg"], rows[1]["Kg"], places=3)
+            (q, qs, E, f), = collapse.twin_table(d, rows, "formation", scatter, None)
+        self.assertEqual((q["name"], [r["name"] for r in qs]), ("fa2", ["a2"]))
+        self.assertAlmostEqual(E, rows[1]["end"], places=12)
+        self.assertLessEqual(E, 2.5)
+        for m in ("g", "b", "e", "b_every", "b_net"):
+            self.assertAlmostEqual(f[m][0], 1.0, places=12, msg=m)
 
 
 class EndedEroded(unittest.TestCase):
