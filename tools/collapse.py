@@ -25,7 +25,8 @@ below 2: the pair collapses.
 
 alpha fitted from the points of one scene: ln y = c0 + c_I ln I + c_xi ln xi by weighted
 least squares, alpha = beta c_I / c_xi (beta = +1 for g and b, -1 for e, eroding points
-only for e), its error by propagation of the fit's covariance.
+only for e; runs that dispersed at once have no steady part and are left out, as in
+fixed_time.py), its error by propagation of the fit's covariance.
 
 Twins (twin_table): a run with bridge formation on contact, or with k_n other than 10^5,
 beside the runs of the same point that have the collapse test's scene (formation none,
@@ -210,8 +211,8 @@ def fit_alpha(rows, m, suffix=""):
     """alpha_m and the power-law exponent n from ln y = c0 + c_I ln I + c_xi ln xi (weighted
     by the relative errors, with the runs' own slope errors): {'alpha', 'alpha_err', 'n',
     'n_err', 'npoints'} or None when fewer than 4 points have a positive rate or the
-    points span one xi or one I only."""
-    use = [r for r in rows if r[f"K{m}{suffix}"] > 0]
+    points span one xi or one I only.  Runs that dispersed at once are not fitted."""
+    use = [r for r in rows if r[f"K{m}{suffix}"] > 0 and not r.get("dispersed", False)]
     if len(use) < 4:
         return None
     I = np.array([r["I" if suffix == "" else "I_nominal"] for r in use])

@@ -116,6 +116,11 @@ class AlphaAndVerdict(unittest.TestCase):
             # K t_i = A (I^alpha xi)^n, so the raw rate K ~ K t_i I goes as I^(1 + alpha n) xi^n
             self.assertAlmostEqual(f["raw_I"], 1.0 - 0.7 * alpha, places=9)
             self.assertAlmostEqual(f["raw_xi"], -0.7, places=9)
+        # a run that dispersed at once has no steady rate: it is left out of the fit
+        rows = self.synthetic(1.0, -0.7) + [dict(row("d1", 0.2, 1, 5.0, 5.0), dispersed=True)]
+        f = collapse.fit_alpha(rows, "g")
+        self.assertAlmostEqual(f["alpha"], 1.0, places=9)
+        self.assertEqual(f["npoints"], 8)
 
     def test_verdict(self):
         # alpha = 1: the pair at equal xi*I has equal rates, residual 0
