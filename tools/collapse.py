@@ -33,8 +33,11 @@ beside the runs of the same point that have the collapse test's scene (formation
 k_n 10^5; all realisations), each group fitted again over one window (to its earliest
 end): K t_i of the twin over the mean of the references, what re-formation and stiffness do
 (issue 22: "the same pair run with formation on contact", "one stiffness check").
+--twins-from DIR2 adds the runs of another sweep as twins (never as references): the
+reduced fixed-time sweep ran with formation on contact at three of the reduced points.
 
     /usr/bin/python3 tools/collapse.py DIR [--gdot agg|central|whole|nominal] [--scatter FITS]
+        [--twins-from DIR2]
 writes DIR/results/collapse.md, collapse.json, curves.png (M against strain, the study's
 figures 3 and 4), pairs.png and twins.png (each twin beside its references).  collapse.md also holds the size factor (each paper-size
 run's K t_i over the reduced run's at the same point, size_factors) and SPEC 7 run by run
@@ -131,6 +134,7 @@ def analyse_point(d, p, start=1.0, window="half", end_at=None):
     r = agg_analysis.analyse(run, start=start, end=end, series=series)
     row = dict(p)
     row.pop("vars")
+    row["dir"] = d
     row.update({"I": r["I"], "xi": r["xi"], "I_nominal": r.get("I_nominal", r["I"]),
                 "gdot_ratio": r.get("gdot_ratio", 1.0), "gdot_reading": r.get("gdot_reading", "nominal"),
                 "strain_end": r["strain_end"], "start": r["start"], "bonds0": r["bonds0"],
@@ -311,17 +315,23 @@ def size_factors(rows):
 TWIN_REF = {"formation": "none", "kn": 1e5}
 
 
-def twins(rows, vary):
+def same_point(p, q):
+    """The same nominal (I, gamma_s): sweeps written apart round gamma_s in its 10th digit."""
+    return (math.isclose(p["I_target"], q["I_target"], rel_tol=1e-6)
+            and math.isclose(p["gamma_s"], q["gamma_s"], rel_tol=1e-6))
+
+
+def twins(rows, vary, extra=()):
     """[(run, [reference runs])]: each run of perturb 0 whose `vary` ('formation' or 'kn')
     is not TWIN_REF's, beside every run (all realisations) of the same size, point
-    (I_target, gamma_s) and other scene variable that has the reference value."""
+    (I_target, gamma_s) and other scene variable that has the reference value.  `extra`:
+    runs of other sweeps (--twins-from), taken as twins only, never as references."""
     other = "kn" if vary == "formation" else "formation"
     out = []
-    for p in sorted((r for r in rows if r[vary] != TWIN_REF[vary] and r["perturb"] == 0),
-                    key=lambda r: r["name"]):
+    for p in sorted((r for r in list(rows) + list(extra) if r[vary] != TWIN_REF[vary] and r["perturb"] == 0),
+                    key=lambda r: r.get("label", r["name"])):
         refs = [q for q in rows if q[vary] == TWIN_REF[vary] and q["size"] == p["size"]
-                and q[other] == p[other] and q["I_target"] == p["I_target"]
-                and q["gamma_s"] == p["gamma_s"]]
+                and q[other] == p[other] and same_point(p, q)]
         if refs:
             out.append((p, sorted(refs, key=lambda r: r["perturb"])))
     return out
@@ -333,29 +343,39 @@ def twin_factor(y, e, ys, es, s):
     one run's rate over realisations, taken to hold for both scenes; the mean of n
     references carries s / sqrt(n), the one run s."""
     ys, es = np.asarray(ys, float), np.asarray(es, float)
-    if y <= 0 or np.any(ys <= 0):
+    # not positive, or not measured (a reading a run's series does not have: nan)
+    if not (y > 0 and np.all(ys > 0) and math.isfinite(e) and np.all(np.isfinite(es))):
         return None
     n, ym = len(ys), float(np.mean(ys))
     e_ref = float(np.sqrt(np.sum(es ** 2))) / n / ym
     return y / ym, math.sqrt((e / y) ** 2 + e_ref ** 2 + s ** 2 * (1.0 + 1.0 / n))
 
 
-def twin_table(d, rows, vary, scatter, model, start=1.0, window="half"):
-    """twins(rows, vary), each group analysed again over one window, from `start` to the
-    earliest end of its runs (a run stopped early, or half eroded sooner, sets it for all):
-    [(run, refs, common end, {m or 'b_<reading>': twin_factor or None})].  The scatter is
-    the reference scene's measured one (realisation_scatter) or else the model's."""
-    metas = {p["name"]: p for p in read_points(d)}
+def twin_table(rows, vary, scatter, model, start=1.0, window="half", extra=()):
+    """twins(rows, vary, extra), each group analysed again over one window, from `start` to
+    the earliest end of its runs (a run stopped early, or half eroded sooner, sets it for
+    all): [(run, refs, common end, {m or 'b_<reading>': twin_factor or None})].  The
+    scatter is the reference scene's measured one (realisation_scatter) or else the
+    model's.  K_b ('b') has no ratio when the runs' series give it in different readings
+    of M_b (a run written before fix agglomerate had the initial-bonds reading)."""
+    metas = {}
+    for r in list(rows) + list(extra):
+        if r["dir"] not in metas:
+            metas[r["dir"]] = {p["name"]: p for p in read_points(r["dir"])}
     out = []
-    for p, refs in twins(rows, vary):
+    for p, refs in twins(rows, vary, extra):
         E = min(r["end"] for r in [p] + refs)
         again = [r if abs(r["end"] - E) < 1e-9 else
-                 dict(analyse_point(d, metas[r["name"]], start, window, end_at=E),
-                      _rel=r["_rel"]) for r in [p] + refs]
+                 dict(analyse_point(r["dir"], metas[r["dir"]][r["name"]], start, window, end_at=E),
+                      _rel=r["_rel"], **({"label": r["label"]} if "label" in r else {}))
+                 for r in [p] + refs]
         q, qs = again[0], again[1:]
         f = {}
         for m in MODES + tuple("b_" + x for x in agg_analysis.MB_READINGS):
             key = "K" + m if len(m) == 1 else "Kb_" + m[2:]
+            if m == "b" and any(r["Mb_reading"] != q["Mb_reading"] for r in qs):
+                f[m] = None
+                continue
             sm = scatter.get(scene_key(refs[0]), {}).get(m[0])
             if sm:
                 s = sm[0]
@@ -502,16 +522,21 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model, t
               "window, from strain " + f"{group[0][1][0]['start']:.3g}" + " to the earliest end of the group "
               "(half eroded, or where a run stopped). Errors: the slope errors and the reference "
               "scene's realisation scatter, taken to hold for both scenes (one run against the "
-              "mean of n). K_b by each reading of M_b; formed: bridges formed after the start "
-              "per initial bond, and M_e, at the window's end.", "",
+              "mean of n). K_b by each reading of M_b (K_b: the default reading, "
+              "initial bonds lost; – where a run's series predates it); formed: bridges formed after "
+              "the start per initial bond, and M_e, at the window's end. Runs named DIR/NAME are "
+              "from another sweep (--twins-from).", "",
               "| run / references | I [nominal] | ξ | window | K_g | K_b | K_e | K_b every | K_b net "
               "| formed | M_e at window end |", "|---|---|---|---|---|---|---|---|---|---|---|"]
         for _, (q, qs, E, f) in group:
-            c = [f"{q['name']} / " + ", ".join(r["name"] for r in qs),
+            c = [f"{q.get('label', q['name'])} / " + ", ".join(r["name"] for r in qs),
                  f"{q['I']:.3g} / {np.mean([r['I'] for r in qs]):.3g} [{q['I_nominal']:.3g}]",
                  f"{q['xi']:.3g}", f"{q['start']:.3g}–{E:.3g}"]
-            c += [fmt(f[m][0], f[m][0] * f[m][1]) if f[m] else "a rate ≤ 0"
-                  for m in ("g", "b", "e", "b_every", "b_net")]
+            for m in ("g", "b", "e", "b_every", "b_net"):
+                key = "K" + m if len(m) == 1 else "Kb_" + m[2:]
+                measured = all(math.isfinite(r[key]) for r in [q] + qs) and (
+                    m != "b" or all(r["Mb_reading"] == q["Mb_reading"] for r in qs))
+                c.append(fmt(f[m][0], f[m][0] * f[m][1]) if f[m] else ("a rate ≤ 0" if measured else "–"))
             c += [f"{q['formed_end']:.2f} / " + ", ".join(f"{r['formed_end']:.2f}" for r in qs),
                   f"{q['Me_window_end']:.3f} / " + ", ".join(f"{r['Me_window_end']:.3f}" for r in qs)]
             L.append("| " + " | ".join(c) + " |")
@@ -622,7 +647,7 @@ def plot_pairs(d, rows, verdicts):
     plt.close(fig)
 
 
-def plot_twins(d, rows, tw):
+def plot_twins(d, tw):
     """M_g, M_b and M_e against strain for each twin group (table 'Bridge formation',
     'Stiffness'): the run beside its references (realisations dotted), the window's end."""
     import matplotlib
@@ -630,18 +655,17 @@ def plot_twins(d, rows, tw):
     import matplotlib.pyplot as plt
     if not tw:
         return
-    byname = {r["name"]: r for r in rows}
     fig, axes = plt.subplots(len(tw), 3, figsize=(13, 3.2 * len(tw)), squeeze=False)
     for i, (vary, (q, qs, E, _)) in enumerate(tw):
         for j, (k, lab) in enumerate((("Mg", r"elongation $M_g$"), ("Mb", r"breakage $M_b$"),
                                       ("Me", r"erosion $M_e$"))):
             ax = axes[i][j]
-            for r, col in [(byname[q["name"]], "C3")] + [(byname[x["name"]], "C0") for x in qs]:
+            for r, col in [(q, "C3")] + [(x, "C0") for x in qs]:
                 what = (f"formation {r['formation']}" if vary == "formation"
                         else f"k_n = {r['kn']:.0e}".replace("e+0", "e") + " N/m")
                 ax.plot(r["curve"]["strain"], r["curve"][k], color=col, lw=1.2,
                         ls="-" if r["perturb"] == 0 else ":",
-                        label=f"{r['name']}: {what}"
+                        label=f"{r.get('label', r['name'])}: {what}"
                         + (f" (stopped at {r['strain_end']:.2g})" if r["stopped"] else ""))
             ax.axvline(E, color="k", lw=0.8, ls="--")
             ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
@@ -662,6 +686,9 @@ def main(argv=None):
     ap.add_argument("--start", type=float, default=1.0, help="strain where the rate fits start")
     ap.add_argument("--window", choices=("half", "whole"), default="half",
                     help="fits end before half the members are eroded (default) or at the run's end")
+    ap.add_argument("--twins-from", action="append", default=[], metavar="DIR2",
+                    help="another sweep whose runs may be twins (formation on contact, another "
+                         "k_n) of reference runs here: shown in the twin tables only")
     agg_analysis.add_reading_options(ap)
     a = ap.parse_args(argv)
     agg_analysis.set_readings(a)
@@ -675,16 +702,27 @@ def main(argv=None):
         print("collapse: no finished point in", a.dir)
         return 1
     os.makedirs(os.path.join(a.dir, "results"), exist_ok=True)
+    extra = []
+    for x in a.twins_from:
+        # the runs of another sweep that are a twin of a reference run here (the reduced
+        # fixed-time sweep ran with formation on contact at three of the reduced points)
+        for p in read_points(x):
+            if finished(x, p) and any(q is p for vary in ("formation", "kn")
+                                      for q, _ in twins(rows, vary, [p])):
+                r = analyse_point(x, p, a.start, a.window)
+                r["label"] = os.path.basename(os.path.normpath(x)) + "/" + p["name"]
+                r["_rel"] = {}
+                extra.append(r)
     tw = [(vary, t) for vary in ("formation", "kn")
-          for t in twin_table(a.dir, rows, vary, scatter, model, a.start, a.window)]
+          for t in twin_table(rows, vary, scatter, model, a.start, a.window, extra)]
     write_markdown(a.dir, rows, scatter, fits, verdicts, scenes, agg_analysis.GDOT, model is not None, tw)
     plot_curves(a.dir, rows)
     plot_pairs(a.dir, rows, verdicts)
-    plot_twins(a.dir, rows, tw)
+    plot_twins(a.dir, tw)
     out = {"rows": [{k: v for k, v in r.items() if k != "curve"} for r in rows],
            "pairs": verdicts,
            "fits": {f"{scene_label(k)} {m}": f for (k, m), f in fits.items()},
-           "twins": [{"vary": v, "run": q["name"], "refs": [r["name"] for r in qs], "window_end": E,
+           "twins": [{"vary": v, "run": q.get("label", q["name"]), "refs": [r["name"] for r in qs], "window_end": E,
                       "factors": f} for v, (q, qs, E, f) in tw]}
     with open(os.path.join(a.dir, "results", "collapse.json"), "w") as f:
         json.dump(out, f, indent=1, default=str)

@@ -186,6 +186,14 @@ class Twins(unittest.TestCase):
         self.assertEqual(got, {"fa1": ["a1"], "fa2": ["a2", "a2s2"]})
         got = {p["name"]: [q["name"] for q in qs] for p, qs in collapse.twins(rows, "kn")}
         self.assertEqual(got, {"k6a2": ["a2", "a2s2"], "k6fa1": ["fa1"]})
+        # runs of another sweep (--twins-from) are twins, never references; its gamma_s
+        # may be rounded differently in the 10th digit
+        other = [dict(row("p15", 0.02, 1, 0.3, 0.2, formation="contact"), label="ft/p15"),
+                 dict(row("p16", 0.005, 4, 0.3, 0.2), gamma_s=4 * 0.0534760609 * (1 + 1e-10))]
+        other[0]["gamma_s"] *= 1 - 1e-10
+        got = {p.get("label", p["name"]): [q["name"] for q in qs]
+               for p, qs in collapse.twins(rows, "formation", other)}
+        self.assertEqual(got, {"fa1": ["a1"], "fa2": ["a2", "a2s2"], "ft/p15": ["a2", "a2s2"]})
 
     def test_twin_factor(self):
         ratio, err = collapse.twin_factor(0.5, 0.05, [1.0, 1.2], [0.1, 0.1], 0.1)
@@ -228,7 +236,7 @@ class Twins(unittest.TestCase):
             rows, scatter, _, _, _ = collapse.analyse_dir(d)
             self.assertGreater(rows[0]["end"], 3.0)             # a2's own window: to half eroded
             self.assertNotAlmostEqual(rows[0]["Kg"], rows[1]["Kg"], places=3)
-            (q, qs, E, f), = collapse.twin_table(d, rows, "formation", scatter, None)
+            (q, qs, E, f), = collapse.twin_table(rows, "formation", scatter, None)
         self.assertEqual((q["name"], [r["name"] for r in qs]), ("fa2", ["a2"]))
         self.assertAlmostEqual(E, rows[1]["end"], places=12)
         self.assertLessEqual(E, 2.5)
