@@ -175,6 +175,10 @@ def analyse_point(d, p, start=1.0, window="half", end_at=None):
                 "r2_b": float(r["K_b"].r2), "Fn": r["Fn"], "Ft": r["Ft"]})
     row["curve"] = {"strain": s["strain_now"].tolist(), "Mg": s["Mg"].tolist(),
                     "Mb": s["Mb"].tolist(), "Me": s["Me"].tolist()}
+    # every reading the series has (twins of an older sweep lack 'initial': plot_twins
+    # then draws a reading both have)
+    row["curve"].update({f"Mb_{x}": s[f"Mb_{x}"].tolist() for x in agg_analysis.MB_READINGS
+                         if f"Mb_{x}" in s})
     return row
 
 
@@ -657,7 +661,11 @@ def plot_twins(d, tw):
         return
     fig, axes = plt.subplots(len(tw), 3, figsize=(13, 3.2 * len(tw)), squeeze=False)
     for i, (vary, (q, qs, E, _)) in enumerate(tw):
-        for j, (k, lab) in enumerate((("Mg", r"elongation $M_g$"), ("Mb", r"breakage $M_b$"),
+        # M_b in one reading for the whole row: the fits' one if every run has it
+        mb = next(x for x in (q["Mb_reading"], "every")
+                  if all(f"Mb_{x}" in r["curve"] for r in [q] + qs))
+        mbname = {"initial": "initial bonds lost", "every": "every rupture", "net": "net loss"}[mb]
+        for j, (k, lab) in enumerate((("Mg", r"elongation $M_g$"), (f"Mb_{mb}", rf"breakage $M_b$ ({mbname})"),
                                       ("Me", r"erosion $M_e$"))):
             ax = axes[i][j]
             for r, col in [(q, "C3")] + [(x, "C0") for x in qs]:
