@@ -581,6 +581,12 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model, t
         fh.write("\n".join(L) + "\n")
 
 
+def label_strain_panel(ax, lab, title):
+    ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
+    ax.set_ylabel(lab + " (–)")
+    ax.set_title(title, fontsize=9)
+
+
 def plot_curves(d, rows):
     """M_g, M_b and M_e against strain (linear, as the study's figures 3 and 4), one row of
     panels per scene and nominal xi*I: the two runs of a pair and their realisations
@@ -606,9 +612,7 @@ def plot_curves(d, rows):
                 if r["end"] < r["strain_end"]:
                     # where the fits end: half the members eroded
                     ax.axvline(r["end"], color=ci[r["I_target"]], lw=0.8, ls="--")
-            ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
-            ax.set_ylabel(lab + " (–)")
-            ax.set_title(f"{scene_label(key)}; ξI = {xiI} (nominal)", fontsize=9)
+            label_strain_panel(ax, lab, f"{scene_label(key)}; ξI = {xiI} (nominal)")
         axes[i][0].legend(fontsize=7, title="dashed: fits end (half eroded)", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "results", "curves.png"), dpi=100)
@@ -676,9 +680,7 @@ def plot_twins(d, tw):
                         label=f"{r.get('label', r['name'])}: {what}"
                         + (f" (stopped at {r['strain_end']:.2g})" if r["stopped"] else ""))
             ax.axvline(E, color="k", lw=0.8, ls="--")
-            ax.set_xlabel(r"shear strain $\dot\gamma t$ (nominal, v/h)")
-            ax.set_ylabel(lab + " (–)")
-            ax.set_title(f"{q['size']}, I = {q['I_target']:g}, ξ = {q['xi']:.1f} (nominal I)", fontsize=9)
+            label_strain_panel(ax, lab, f"{q['size']}, I = {q['I_target']:g}, ξ = {q['xi']:.1f} (nominal I)")
         axes[i][0].legend(fontsize=7, title="dashed: end of the common fit window", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "results", "twins.png"), dpi=100)

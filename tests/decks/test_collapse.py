@@ -24,6 +24,21 @@ def row(name, I, xi, Kg, Kb, size="paper", formation="none", perturb=0, rel=0.05
     return r
 
 
+def committed_a2(test):
+    """The committed paper-size run a2: its points line, series header and rows, and the
+    sweep's folder; the test is skipped where the run is not there."""
+    import gzip
+    src = os.path.join(SRC, "examples", "agglomerate-shear", "sweeps", "collapse")
+    if not os.path.isfile(os.path.join(src, "a2", "series.dat.gz")):
+        test.skipTest("the committed run a2 is not there")
+    with open(os.path.join(src, "points.txt")) as f:
+        line = [l for l in f if l.startswith("a2 ")][0].strip()
+    with gzip.open(os.path.join(src, "a2", "series.dat.gz"), "rt") as f:
+        text = f.read().splitlines()
+    return (line, [l for l in text if l.startswith("#")],
+            [l for l in text if not l.startswith("#")], src)
+
+
 class StudyLaws(unittest.TestCase):
     def test_issue_point(self):
         # issue 22 quotes the laws at p1 (I = 0.0365, xi = 1.87): 0.0069, 0.017, 0.005
@@ -208,15 +223,7 @@ class Twins(unittest.TestCase):
         # formation on contact): fitted over [1, 2.5] both, every ratio is 1 exactly; with
         # a2's own window (to half eroded, 3.1) they would differ
         import gzip
-        src = os.path.join(SRC, "examples", "agglomerate-shear", "sweeps", "collapse")
-        if not os.path.isfile(os.path.join(src, "a2", "series.dat.gz")):
-            self.skipTest("the committed run a2 is not there")
-        with open(os.path.join(src, "points.txt")) as f:
-            line = [l for l in f if l.startswith("a2 ")][0].strip()
-        with gzip.open(os.path.join(src, "a2", "series.dat.gz"), "rt") as f:
-            text = f.read().splitlines()
-        head = [l for l in text if l.startswith("#")]
-        body = [l for l in text if not l.startswith("#")]
+        line, head, body, src = committed_a2(self)
         sn = head[-1][1:].split().index("v_strain_now")
         cut = [l for l in body if float(l.split()[sn]) <= 2.5]
         with open(os.path.join(src, "a2", "profile.dat")) as f:
@@ -254,15 +261,7 @@ class EndedEroded(unittest.TestCase):
         import gzip
         import shutil
         import numpy as np
-        src = os.path.join(SRC, "examples", "agglomerate-shear", "sweeps", "collapse")
-        if not os.path.isfile(os.path.join(src, "a2", "series.dat.gz")):
-            self.skipTest("the committed run a2 is not there")
-        with open(os.path.join(src, "points.txt")) as f:
-            line = [l for l in f if l.startswith("a2 ")][0].strip()
-        with gzip.open(os.path.join(src, "a2", "series.dat.gz"), "rt") as f:
-            text = f.read().splitlines()
-        head = [l for l in text if l.startswith("#")]
-        body = [l for l in text if not l.startswith("#")]
+        line, head, body, src = committed_a2(self)
         me = head[-1][1:].split().index("v_Me")
         cut = next(k for k, l in enumerate(body) if float(l.split()[me]) >= 0.99)
         stop = int(body[cut].split()[0])
