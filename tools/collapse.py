@@ -199,20 +199,25 @@ def realisation_scatter(rows):
     return out
 
 
+def scatter_rel(key, m, y, scatter, model):
+    """Relative realisation sd of one run's rate y of mode m in scene `key`: the scene's
+    measured one (realisation_scatter), else the model's (absolute floor and relative
+    part), else 0."""
+    sc = scatter.get(key, {}).get(m)
+    if sc:
+        return sc[0]
+    if model and y > 0:
+        a, rr = model[m]
+        return math.hypot(a, rr * y) / y
+    return 0.0
+
+
 def rel_err(r, m, scatter, model, suffix=""):
     """Relative error of one run's K t_i: its slope error and the realisation scatter."""
     y, e = r[f"K{m}{suffix}"], r.get(f"K{m}{suffix}_err", r[f"K{m}_err"])
     if y <= 0:
         return math.nan
-    sc = scatter.get(scene_key(r), {}).get(m)
-    if sc:
-        s = sc[0]
-    elif model:
-        a, rr = model[m]
-        s = math.hypot(a, rr * y) / y
-    else:
-        s = 0.0
-    return math.hypot(e / y, s)
+    return math.hypot(e / y, scatter_rel(scene_key(r), m, y, scatter, model))
 
 
 def fit_alpha(rows, m, suffix=""):
@@ -360,8 +365,9 @@ def twin_table(rows, vary, scatter, model, start=1.0, window="half", extra=()):
     the earliest end of its runs (a run stopped early, or half eroded sooner, sets it for
     all): [(run, refs, common end, {m or 'b_<reading>': twin_factor or None})].  The
     scatter is the reference scene's measured one (realisation_scatter) or else the
-    model's.  K_b ('b') has no ratio when the runs' series give it in different readings
-    of M_b (a run written before fix agglomerate had the initial-bonds reading)."""
+    model's.  A rate not measured in every run of the group has '–' instead: K_b ('b')
+    when the runs' series give it in different readings of M_b, a reading a series does
+    not have (a run written before fix agglomerate had the initial-bonds reading)."""
     metas = {}
     for r in list(rows) + list(extra):
         if r["dir"] not in metas:
@@ -377,17 +383,11 @@ def twin_table(rows, vary, scatter, model, start=1.0, window="half", extra=()):
         f = {}
         for m in MODES + tuple("b_" + x for x in agg_analysis.MB_READINGS):
             key = "K" + m if len(m) == 1 else "Kb_" + m[2:]
-            if m == "b" and any(r["Mb_reading"] != q["Mb_reading"] for r in qs):
-                f[m] = None
+            if (m == "b" and any(r["Mb_reading"] != q["Mb_reading"] for r in qs)) \
+                    or not all(math.isfinite(r[key]) for r in [q] + qs):
+                f[m] = "–"
                 continue
-            sm = scatter.get(scene_key(refs[0]), {}).get(m[0])
-            if sm:
-                s = sm[0]
-            elif model and q[key] > 0:
-                a, rr = model[m[0]]
-                s = math.hypot(a, rr * q[key]) / q[key]
-            else:
-                s = 0.0
+            s = scatter_rel(scene_key(refs[0]), m[0], q[key], scatter, model)
             f[m] = twin_factor(q[key], q[key + "_err"], [r[key] for r in qs],
                                [r[key + "_err"] for r in qs], s)
         out.append((q, qs, E, f))
@@ -537,10 +537,8 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model, t
                  f"{q['I']:.3g} / {np.mean([r['I'] for r in qs]):.3g} [{q['I_nominal']:.3g}]",
                  f"{q['xi']:.3g}", f"{q['start']:.3g}–{E:.3g}"]
             for m in ("g", "b", "e", "b_every", "b_net"):
-                key = "K" + m if len(m) == 1 else "Kb_" + m[2:]
-                measured = all(math.isfinite(r[key]) for r in [q] + qs) and (
-                    m != "b" or all(r["Mb_reading"] == q["Mb_reading"] for r in qs))
-                c.append(fmt(f[m][0], f[m][0] * f[m][1]) if f[m] else ("a rate ≤ 0" if measured else "–"))
+                x = f[m]
+                c.append(fmt(x[0], x[0] * x[1]) if isinstance(x, tuple) else (x or "a rate ≤ 0"))
             c += [f"{q['formed_end']:.2f} / " + ", ".join(f"{r['formed_end']:.2f}" for r in qs),
                   f"{q['Me_window_end']:.3f} / " + ", ".join(f"{r['Me_window_end']:.3f}" for r in qs)]
             L.append("| " + " | ".join(c) + " |")
