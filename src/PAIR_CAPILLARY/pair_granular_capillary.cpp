@@ -80,6 +80,15 @@ void PairGranularCapillary::coeff(int narg, char **arg)
   if (contact.size() < 3)
     error->all(FLERR, "pair_coeff granular/capillary: missing the granular contact model "
                "(e.g. hooke kn damp ...)");
+  // LAMMPS's tableting model needs its fix granular/mdr, which accepts pair_style
+  // granular itself and no other style: say so here instead of at the fix's set-up
+  // (issue 33, defect 5)
+  for (size_t k = 2; k < contact.size(); k++)
+    if (strcmp(contact[k], "mdr") == 0)
+      error->all(FLERR, "pair_coeff granular/capillary: normal model mdr is not supported: "
+                 "LAMMPS's mdr model needs fix granular/mdr, which works with pair_style "
+                 "granular alone. Use pair_style granular for mdr tableting (dry), or another "
+                 "normal model (hertz/material, dmt, jkr) with the liquid");
   PairGranular::coeff((int) contact.size(), contact.data());
 }
 

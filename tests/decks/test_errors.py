@@ -200,6 +200,14 @@ class KeywordErrors(ErrorCase):
         self.check(deck(f"capillary 0.073 0 volume {V} model nosuchlaw"),
                    "unknown capillary model nosuchlaw", "willett")
 
+    def test_mdr_stops_at_pair_coeff(self):
+        # LAMMPS's tableting model needs fix granular/mdr, which takes pair_style granular
+        # alone (issue 33, defect 5): our pair_coeff says so, on every LAMMPS version
+        mdr = "mdr 5e6 0.4 1.9e5 2 0.5 0.5 damping mdr 1 tangential linear_nohistory 1 0.7"
+        self.check(deck().replace(CONTACT, mdr), "pair_coeff granular/capillary",
+                   "normal model mdr is not supported", "fix granular/mdr",
+                   "Use pair_style granular for mdr")
+
     def test_model_missing_name(self):
         self.check(deck(f"capillary 0.073 0 volume {V} model"), "keyword model needs")
 
