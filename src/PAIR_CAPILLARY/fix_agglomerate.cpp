@@ -305,17 +305,8 @@ void FixAgglomerate::analyse(bool at_setup)
                      "at the start; {}", noutside,
                      drain ? "their liquid is drained" : "they are not counted as its members");
   } else {
-    bigint one = 0;
-    for (int i = 0; i < nlocal; i++) {
-      if (state[i] == 1.0 && inagg[i] == 0.0) {
-        state[i] = 2.0;
-        one++;
-      }
-    }
-    bigint all = 0;
-    MPI_Allreduce(&one, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-    bytes += sizeof(bigint);
-    nlost += all;
+    for (int i = 0; i < nlocal; i++)
+      if (state[i] == 1.0 && inagg[i] == 0.0) state[i] = 2.0;
   }
   if (drain && noutside > 0) {
     std::vector<char> out(nlocal, 0);
@@ -329,15 +320,26 @@ void FixAgglomerate::analyse(bool at_setup)
   // (atom IDs change only between runs: checked at the start of each)
   if (!initialised) record_bond0(nlocal);
   else if (at_setup) follow_renumbering();
-  bigint mine[2] = {0, 0}, sums[2];
-  for (int i = 0; i < nlocal; i++)
+  // The same reduction counts the initial members that are still members (state 1) and
+  // the bridge records of atoms removed since the start (delete_atoms, fix evaporate,
+  // lost atoms): a member that was removed has left the agglomerate (M_e) whether or not
+  // an analysis saw it leave, and a bridge that ended with a removed atom is a bond lost
+  // (M_b every), one whose two atoms were both removed included: each such bridge is two
+  // records, removed with an atom or ended by its survivor (nended)
+  bigint mine[4] = {0, 0, 0, 0}, sums[4];
+  for (int i = 0; i < nlocal; i++) {
     for (int m = 0; m < fixb->nbridge[i]; m++)
       if (fixb->partner[i][m] > tag[i]) mine[0]++;
+    if (state[i] == 1.0) mine[2]++;
+  }
   mine[1] = count_bond0_present();
-  MPI_Allreduce(mine, sums, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  mine[3] = (bigint) fixb->nrec_removed_local;
+  MPI_Allreduce(mine, sums, 4, MPI_LMP_BIGINT, MPI_SUM, world);
   bytes += sizeof(mine);
   const bigint nbond = sums[0], nbond0_present = sums[1];
-  const bigint lost_now = fixb->nruptured + fixb->ndrained;
+  if (initialised) nlost = nwet0 - sums[2];
+  const bigint lost_now =
+      fixb->nruptured + fixb->ndrained + (sums[3] + fixb->nended) / 2;
   if (!initialised) {
     nbond0 = nbond;
     formed0 = fixb->nformed;

@@ -55,7 +55,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = 1;
 
   nformed = nruptured = ndrained = nended = 0;
-  vdrained = vremoved_local = vadded_local = 0.0;
+  vdrained = vremoved_local = vadded_local = nrec_removed_local = 0.0;
   initialised = 0;
   liquid_index = -1;
 
@@ -301,7 +301,10 @@ void FixCapillaryBridge::set_arrays(int i)
 // evaporate, ...): then its liquid leaves the system and is counted as removed.
 void FixCapillaryBridge::copy_arrays(int i, int j, int delflag)
 {
-  if (delflag && !leaving[j]) vremoved_local += carried[j];
+  if (delflag && !leaving[j]) {
+    vremoved_local += carried[j];
+    nrec_removed_local += nbridge[j];
+  }
   nbridge[j] = nbridge[i];
   nbridge_out[j] = nbridge_out[i];
   carried[j] = carried[i];
@@ -334,7 +337,10 @@ bool FixCapillaryBridge::outside_box(int i) const
 int FixCapillaryBridge::pack_exchange(int i, double *buf)
 {
   leaving[i] = 1;
-  if (outside_box(i)) vremoved_local += carried[i];
+  if (outside_box(i)) {
+    vremoved_local += carried[i];
+    nrec_removed_local += nbridge[i];
+  }
   int n = 0;
   buf[n++] = nbridge[i];
   buf[n++] = carried[i];
@@ -375,24 +381,27 @@ void FixCapillaryBridge::write_restart(FILE *fp)
   const double removed = removed_liquid(), added = added_liquid();
   double w[2] = {wcap_local, wlub_local}, wall[2];
   MPI_Allreduce(w, wall, 2, MPI_DOUBLE, MPI_SUM, world);
-  // the mark of the layout is in maxbridge (1 to 1000): -(maxbridge + 2000) for this one
-  // of 11 values, -maxbridge for the 9 values before the energy tallies, +maxbridge
-  // for the 6 values of the first files
-  double list[11] = {(double) nformed, (double) nruptured, (double) ndrained,
-                     vdrained,         (double) initialised, -(double) (maxbridge + 2000),
+  double nrec = 0.0;
+  MPI_Allreduce(&nrec_removed_local, &nrec, 1, MPI_DOUBLE, MPI_SUM, world);
+  // the mark of the layout is in maxbridge (1 to 1000): -(maxbridge + 3000) for this one
+  // of 12 values, -(maxbridge + 2000) for the 11 before the removed records,
+  // -maxbridge for the 9 values before the energy tallies, +maxbridge for the 6 values
+  // of the first files
+  double list[12] = {(double) nformed, (double) nruptured, (double) ndrained,
+                     vdrained,         (double) initialised, -(double) (maxbridge + 3000),
                      removed,          (double) nended,      added,
-                     wall[0],          wall[1]};
+                     wall[0],          wall[1],              nrec};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 11, fp);
+    fwrite(list, sizeof(double), 12, fp);
   }
 }
 
 void FixCapillaryBridge::restart(char *buf)
 {
   auto list = (double *) buf;
-  const int n = (list[5] < -1500.0) ? 11 : (list[5] < 0.0) ? 9 : 6;
+  const int n = (list[5] < -2500.0) ? 12 : (list[5] < -1500.0) ? 11 : (list[5] < 0.0) ? 9 : 6;
   nformed = (bigint) list[0];
   nruptured = (bigint) list[1];
   ndrained = (bigint) list[2];
@@ -404,7 +413,9 @@ void FixCapillaryBridge::restart(char *buf)
   nended = (n >= 8) ? (bigint) list[7] : 0;
   wcap_local = (n >= 11 && comm->me == 0) ? list[9] : 0.0;
   wlub_local = (n >= 11 && comm->me == 0) ? list[10] : 0.0;
-  const int mb = static_cast<int>(fabs(list[5])) - (n == 11 ? 2000 : 0);
+  // files before it: the records of removed atoms that no survivor counted are unknown
+  nrec_removed_local = (n >= 12 && comm->me == 0) ? list[11] : (comm->me == 0 ? (double) nended : 0.0);
+  const int mb = static_cast<int>(fabs(list[5])) - (n == 12 ? 3000 : n == 11 ? 2000 : 0);
   if (mb > maxbridge)
     error->all(FLERR, "pair granular/capillary: restart has maxbridge {} > {}; "
                "use pair_style granular/capillary maxbridge {}", mb, maxbridge, mb);

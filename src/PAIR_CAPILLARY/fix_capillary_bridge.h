@@ -49,6 +49,10 @@ class FixCapillaryBridge : public Fix {
   int initialised;                        // 1 once the initial distribution was made
   int liquid_index;                       // index of d_liquid in atom->dvector (set by pair)
   double vremoved_local;                  // liquid of atoms removed on this rank (not global)
+  // bridge records of atoms removed on this rank (not global): with nended, each bridge
+  // ended by a removal counts twice, (records removed + nended) / 2 of them once the
+  // survivors have ended theirs (fix agglomerate's bond count)
+  double nrec_removed_local;
   double vadded_local;                    // liquid given to new atoms on this rank
   // energy tallies (pair_style ... tally yes): the work of the capillary and lubrication
   // forces on this rank's atoms so far (summed for output and restart), this step's

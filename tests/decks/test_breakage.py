@@ -292,6 +292,36 @@ timestep 5e-7
                 rows = first + ta.parse(out_b)
                 self.check(rows)
 
+    def test_deleted_members(self):
+        """delete_atoms of members after the re-formation of 1-2 (issue 33, defect 3): a
+        removed member has left the agglomerate (M_e), and every bridge that ended with it
+        is a bond lost, one between two removed atoms included, so N_b = N_b0 - lost +
+        formed and M_b initial <= M_b every still hold."""
+        # {3, 4}: bond 3-4 ends with both its atoms, and no survivor counts it
+        for gone, npr, grid in (({4}, 1, ""), ({3, 4}, 1, ""), ({3, 4}, 2, "processors 2 1 1")):
+            with self.subTest(deleted=sorted(gone), ranks=npr):
+                pos = ring_positions()
+                body = "run 20\n" + ta.report() + stage_cmds(0, 2, pos)
+                body += "".join(f"delete_atoms group s{k}\n" for k in sorted(gone))
+                body += "run 20\n" + ta.report()
+                out, _ = ct.run(setup_deck(processors=grid) + body, nprocs=npr)
+                rows = ta.parse(out)
+                before, after = expected()[2], rows[-1]
+                ring = {bond(k, k % 6 + 1) for k in range(1, 7)}
+                ended = {b for b in ring if b & gone}
+                self.assertEqual(rows[2]["nbond"], before["nbond"])
+                self.assertEqual(after["nbond"], 6 - len(ended))
+                self.assertEqual(after["lost"], before["lost"] + len(ended))
+                self.assertEqual(after["formed"], before["formed"])
+                self.assertEqual(after["nbond"], after["nbond0"] - after["lost"] + after["formed"])
+                self.assertEqual(after["lost0"], len(ended))
+                self.assertLessEqual(after["Mb_initial"], after["Mb_every"])
+                self.assertEqual(after["Mb_every"], (before["lost"] + len(ended)) / 6)
+                # the rest of the ring is one chain: no other member left
+                self.assertEqual(after["nagg"], 6 - len(gone))
+                self.assertEqual(after["nlost"], len(gone))
+                self.assertEqual(after["Me"], len(gone) / 6)
+
     def test_renumbered_ids(self):
         """A dry atom with ID 1 is deleted with 'compress yes' before the third stage: the
         ring's six spheres get new IDs (1-6, in another order); the initial bonds follow
