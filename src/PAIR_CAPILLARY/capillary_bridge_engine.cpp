@@ -5,6 +5,7 @@
 
 #include "capillary_bridge_engine.h"
 
+#include "capillary_lammps_compat.h"
 #include "capillary_law.h"
 #include "fix_capillary_bridge.h"
 #include "fix_capillary_wet.h"
@@ -12,6 +13,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "group.h"
 #include "force.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -110,9 +112,11 @@ void BridgeEngine::init_style(const double *maxrad_dynamic, const double *maxrad
   liquid_active = any && liquid_index >= 0;
   fixb->enable_tally(liquid_active && input.tally);
   links.tally = fixb->tally;
-  // film volumes: the largest bridge a pair can form is bounded by the largest film
-  // present now or given to new atoms (fix capillary/wet); the reach is sized for it
-  // and a bridge beyond it stops the run (census), asking for 'max Vmax'
+  // film volumes without 'max': the implicit cap 2 F x L_max, L_max the largest film
+  // present at the first set-up with liquid or given to new atoms (fix capillary/wet),
+  // then fixed for the simulation, so that a run split in two gives the bridges of one
+  // run.  Every film bridge is capped there (film_shares), so the reach sized for it is
+  // a true bound (issue 33, defect 1)
   if (liquid_active && input.any_film()) {
     double lmax = 0.0;
     const double *liq = atom->dvector[liquid_index];
@@ -122,10 +126,18 @@ void BridgeEngine::init_style(const double *maxrad_dynamic, const double *maxrad
       auto *wet = dynamic_cast<FixCapillaryWet *>(modify->fix[k]);
       if (wet) lmax = MAX(lmax, wet->vliquid);
     }
-    input.set_film_bounds(lmax);
+    const int status = input.set_film_bounds(lmax);
+    if (comm->me == 0 && status == 1)
+      utils::logmesg(lmp, "pair {}: film bridges without 'max' are capped at 2 F x {:.6g}, "
+                     "the largest free film now; fixed for the rest of the simulation\n",
+                     style(), input.film_lmax());
+    if (comm->me == 0 && status == -1)
+      error->warning(FLERR, "pair {}: the largest free film ({:.6g}) exceeds the {:.6g} the "
+                     "implicit cap of film bridges was fixed with at an earlier set-up; film "
+                     "bridges stay capped at 2 F x {:.6g}: give 'max Vmax' to 'volume film F' to "
+                     "choose the cap", style(), lmax, input.film_lmax(), input.film_lmax());
   }
   migration_on = input.any_migration();
-  protocol.set_canonical(input.any_film() || migration_on);
   links.attach(fixb, liquid_index);
   candidates.init(maxrad_dynamic, maxrad_frozen, fixb, liquid_index);
   protocol.attach(fixb, liquid_index);
@@ -221,8 +233,37 @@ int BridgeEngine::rupture_flag(const std::vector<BridgeLinks::Rupture> &rupt) co
 
 void BridgeEngine::rebuild()
 {
+  check_border_group();
   links.rebuild();
   laws.update_tables();
+}
+
+/* ----------------------------------------------------------------------
+   comm_modify group G: atoms outside G have no ghost copies, so a bridge of
+   such an atom would be seen from one side only (its partner's rank would
+   take it for removed, and the two records would part).  Every wet or
+   bridged atom must be in G: checked at each re-neighbouring, O(own atoms),
+   one reduction, only while comm_modify group is in use (issue 33, defect 2)
+------------------------------------------------------------------------- */
+
+void BridgeEngine::check_border_group()
+{
+  const int border = CapillaryCompat::border_group(comm);
+  if (border == 0) return;
+  const int bit = group->bitmask[border];
+  const double *liq = atom->dvector[liquid_index];
+  const int *mask = atom->mask;
+  tagint bad = MAXTAGINT, badall;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (!(mask[i] & bit) && (liq[i] > 0.0 || fixb->nbridge[i] > 0))
+      bad = MIN(bad, atom->tag[i]);
+  MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (badall != MAXTAGINT)
+    error->all(FLERR, "pair {}: atom {} is wet or bridged but not in group {} of 'comm_modify "
+               "group', so it has no ghost copies and its bridges cannot be seen from its "
+               "partners' ranks: put every wet atom in that group (with the group's atoms "
+               "first: atom_modify first), or use 'comm_modify group all'",
+               style(), badall, group->names[border]);
 }
 
 void BridgeEngine::ensure_map()
@@ -267,6 +308,8 @@ void BridgeEngine::setup_liquid()
                "free liquid of some atoms is far too large", style(), sumall);
   // the model is on from the first step even with no wet atom yet: wet atoms that
   // arrive later (fix pour or deposit with fix capillary/wet) form bridges on contact
+  // before the renumbering is followed: a one-sided bridge would pass for a removed atom
+  check_border_group();
   removal.follow_renumbering();
   rebuild();
   fill_shares();

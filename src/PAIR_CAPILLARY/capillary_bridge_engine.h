@@ -147,6 +147,7 @@ class BridgeEngine : protected Pointers {
   int migration_on;    // some wet type pair has 'migration bridges'
   int rupture_flag(const std::vector<BridgeLinks::Rupture> &) const;
   void setup_liquid();
+  void check_border_group();    // every wet or bridged atom in comm_modify group's group
   void rebuild();    // collective: links (map, ghosts' liquid) and the laws' ranges
   void fill_shares();
 };

@@ -57,8 +57,9 @@ void BridgeCandidates::init(const double *maxrad_dynamic, const double *maxrad_f
    (capillary_liquid_rules.h): V_b of the pair, or the fraction of the two
    films of now, i.e. of the start of the step (this step's ruptures and
    formations are decided later), so that the shares of every candidate are
-   fixed when the payment rule starts.  A film bridge larger than the bound
-   the ghost cut-off was sized for is recorded for the census's ERROR.
+   fixed when the payment rule starts.  A film bridge takes at most its
+   pair's 'max' or implicit cap; the first that the implicit cap cuts is
+   noted for the census's one-time WARNING.
 ------------------------------------------------------------------------- */
 
 Capillary::BridgeShares BridgeCandidates::shares(const LiquidCoeff &lq, int i, int j)
@@ -66,14 +67,18 @@ Capillary::BridgeShares BridgeCandidates::shares(const LiquidCoeff &lq, int i, i
   if (lq.vrule != Capillary::VOLUME_FILM)
     return Capillary::fixed_shares(lq.vbridge, atom->radius[i], atom->radius[j]);
   const double *liq = atom->dvector[liquid_index];
-  const Capillary::BridgeShares s = Capillary::film_shares(lq.film, lq.vmax, liq[i], liq[j]);
-  if (!(lq.vmax > 0.0) && s.v > lq.vreach * (1.0 + 1e-12)) {
+  const double cap = lq.film_cap();
+  // a pair without 'max' whose uncapped volume F (L_i + L_j) exceeds its implicit cap
+  // (or that has none yet: liquid that came after the set-up other than through fix
+  // capillary/wet): the lowest-ID such candidate, for the census's WARNING (ERROR)
+  if (!(lq.vmax > 0.0) && lq.film * (liq[i] + liq[j]) > cap) {
     const tagint lo = MIN(atom->tag[i], atom->tag[j]);
     if (oversize.lo == 0 || lo < oversize.lo)
-      oversize = {lo, MAX(atom->tag[i], atom->tag[j]), s.v, lq.vreach, atom->type[i],
-                  atom->type[j]};
+      oversize = {lo, MAX(atom->tag[i], atom->tag[j]), lq.film * (liq[i] + liq[j]), cap,
+                  atom->type[i], atom->type[j]};
   }
-  return s;
+  // with no cap at all the volume is uncapped, and the census stops the run on it
+  return Capillary::film_shares(lq.film, cap, liq[i], liq[j]);
 }
 
 /* ----------------------------------------------------------------------

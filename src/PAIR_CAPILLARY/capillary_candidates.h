@@ -11,10 +11,11 @@
        ghost atoms: O(wet atoms), never all pairs.
    The volume and shares of each candidate follow its type pair's rule
    (fixed V_b, or a fraction of the two films at the start of the step;
-   capillary_liquid_rules.h); a film bridge beyond the bound the ghost
-   cut-off was sized for is noted for the census's ERROR.
+   capillary_liquid_rules.h), capped at 'max' or, for film pairs without
+   it, at the implicit cap the reach is sized for; the first candidate the
+   implicit cap cuts is noted for the census's one-time WARNING.
    Owns the largest radius and the smallest new-bridge volume of each type
-   (from init), this step's candidates and the lowest-ID oversized one.
+   (from init), this step's candidates and the lowest-ID capped one.
    Calls: input (coefficients), the store (existing bridges), the liquid
    rules.  Called by:
    the facade; the event protocol reads the candidates.
@@ -58,8 +59,9 @@ class BridgeCandidates : protected Pointers {
   }
   const std::vector<Candidate> &list() const { return cand; }
 
-  // the lowest-ID film bridge of this step larger than its type pair's bound (lo = 0:
-  // none): the census stops the run on it
+  // the lowest-ID film candidate of this step whose volume F (L_i + L_j) the implicit
+  // cap cut (v: uncapped, bound: the cap; lo = 0: none): the census warns once; with
+  // bound 0 (no cap fixed: liquid came from outside the model) it stops the run
   struct Oversize {
     tagint lo, hi;
     double v, bound;

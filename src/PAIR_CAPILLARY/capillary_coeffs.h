@@ -35,8 +35,11 @@ struct LiquidCoeff {
   int migration = MIGRATE_RADII;
   double cdist = 0.0;                   // MIGRATE_BRIDGES: the distribution coefficient
   // the largest volume a bridge of this pair can reach, what the ghost cut-off is sized
-  // for: the cap if given, else V_b (fixed) or 2 F x the largest film (set_film_bound)
+  // for: the cap if given, else V_b (fixed) or the implicit cap of a film pair
   double vreach = 0.0;
+  // VOLUME_FILM without 'max': the implicit cap 2 F x L_max (set_film_bound), L_max the
+  // largest free film at the first set-up with liquid; 0 until then
+  double vcap_film = 0.0;
   double cdecay = 0.9;                  // prefactor c of the decay length
   double eta = 0.0, delta0 = 0.0;       // viscosity, asperity length
   double kappa = 0.0;                   // 2 pi gamma cos(theta)  (Richefeu et al. eq. 2)
@@ -52,13 +55,16 @@ struct LiquidCoeff {
     else if (vmax > 0.0) vreach = vmax;
     dreach = cap ? rupture_distance(vreach, theta) : 0.0;
   }
-  // VOLUME_FILM without a cap: the bound from the largest film a bridge can draw on
+  // VOLUME_FILM without a cap: the implicit cap from the largest film L_max, a true
+  // bound of every bridge of the pair (film_shares caps at it), so the reach is one too
   void set_film_bound(double lmax)
   {
     if (vrule != VOLUME_FILM || vmax > 0.0) return;
-    vreach = 2.0 * film * lmax;
+    vcap_film = vreach = 2.0 * film * lmax;
     dreach = cap ? rupture_distance(vreach, theta) : 0.0;
   }
+  // the most a new film bridge of this pair may hold: 'max', else the implicit cap
+  double film_cap() const { return vmax > 0.0 ? vmax : vcap_film; }
   // the same liquid (mixing: a pair i,j not set inherits only if i,i and j,j agree)
   bool same_liquid(const LiquidCoeff &o) const
   {

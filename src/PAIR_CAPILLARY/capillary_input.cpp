@@ -29,7 +29,7 @@ bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 
 LiquidInput::LiquidInput(LAMMPS *lmp, const std::string &style) :
     Pointers(lmp), maxbridge(DEFAULT_MAXBRIDGE), formation(1), initial_mode(INITIAL_ONCE),
-    tally(0), style_name(style), nt(0)
+    tally(0), style_name(style), nt(0), film_lmax_fixed(0.0), film_lmax_restart(0.0)
 {
 }
 
@@ -91,29 +91,36 @@ int LiquidInput::settings_keyword(int narg, char **arg, int &iarg)
 /* ----------------------------------------------------------------------
    restart: the engine's pair_style settings.  Files before the formation
    and initial keywords hold maxbridge alone (> 0); then came -1, maxbridge,
-   formation, initial mode; this layout starts with -2 and adds tally.
+   formation, initial mode; then -2 added tally; this layout starts with -3
+   and adds the L_max of the implicit film cap (a double).  Older files
+   have none: it is fixed again at the next set-up.
 ------------------------------------------------------------------------- */
 
 void LiquidInput::write_settings(FILE *fp)
 {
-  const int list[5] = {-2, maxbridge, formation, initial_mode, tally};
+  const int list[5] = {-3, maxbridge, formation, initial_mode, tally};
   fwrite(list, sizeof(int), 5, fp);
+  fwrite(&film_lmax_fixed, sizeof(double), 1, fp);
 }
 
 void LiquidInput::read_settings(FILE *fp)
 {
   int list[5] = {0, DEFAULT_MAXBRIDGE, 1, INITIAL_ONCE, 0};
+  double lmax = 0.0;
   if (comm->me == 0) {
     utils::sfread(FLERR, &list[0], sizeof(int), 1, fp, nullptr, error);
     if (list[0] < 0) utils::sfread(FLERR, &list[1], sizeof(int), list[0] == -1 ? 3 : 4, fp,
                                    nullptr, error);
     else list[1] = list[0];
+    if (list[0] <= -3) utils::sfread(FLERR, &lmax, sizeof(double), 1, fp, nullptr, error);
   }
   MPI_Bcast(list, 5, MPI_INT, 0, world);
+  MPI_Bcast(&lmax, 1, MPI_DOUBLE, 0, world);
   maxbridge = list[1];
   formation = list[2];
   initial_mode = list[3];
   tally = list[4];
+  film_lmax_restart = lmax;
 }
 
 /* ----------------------------------------------------------------------
@@ -321,6 +328,9 @@ std::vector<char *> LiquidInput::coeff(int narg, char **arg)
   lq.derive();
   for (int i = ilo; i <= ihi; i++)
     for (int j = MAX(jlo, i); j <= jhi; j++) lcw(i, j) = lq;
+  // a film pair without a cap given (again): its implicit cap is fixed anew at the next
+  // set-up, from the films then
+  if (has_cap && vrule == Capillary::VOLUME_FILM && !(vmax > 0.0)) film_lmax_fixed = 0.0;
   return contact;
 }
 
@@ -418,6 +428,27 @@ void LiquidInput::replay_coeff_history(FILE *fp, const std::function<void(int, c
     for (std::string &w : words) argv.push_back(&w[0]);
     coeff((int) argv.size(), argv.data());
   }
+  // the replay reset it: the simulation's implicit film cap is the one the file holds
+  film_lmax_fixed = film_lmax_restart;
+}
+
+/* ----------------------------------------------------------------------
+   the last pair_coeff line whose type ranges cover i,j (either order), as
+   given (without the command), for messages that name it; "" if none
+------------------------------------------------------------------------- */
+
+std::string LiquidInput::coeff_line(int i, int j) const
+{
+  for (auto it = coeff_history.rbegin(); it != coeff_history.rend(); ++it) {
+    const std::vector<std::string> w = utils::split_words(*it);
+    if (w.size() < 2) continue;
+    int ilo, ihi, jlo, jhi;
+    utils::bounds(FLERR, w[0], 1, nt, ilo, ihi, error);
+    utils::bounds(FLERR, w[1], 1, nt, jlo, jhi, error);
+    auto covers = [&](int a, int b) { return a >= ilo && a <= ihi && b >= jlo && b <= jhi; };
+    if (covers(i, j) || covers(j, i)) return *it;
+  }
+  return "";
 }
 
 /* ----------------------------------------------------------------------
@@ -471,7 +502,15 @@ int LiquidInput::any_migration() const
   return 0;
 }
 
-void LiquidInput::set_film_bounds(double lmax)
+int LiquidInput::set_film_bounds(double lmax_now)
 {
-  for (LiquidCoeff &c : coeffs) c.set_film_bound(lmax);
+  int status = 0;
+  if (!(film_lmax_fixed > 0.0) && lmax_now > 0.0) {
+    film_lmax_fixed = lmax_now;
+    status = 1;
+  } else if (film_lmax_fixed > 0.0 && lmax_now > film_lmax_fixed) {
+    status = -1;
+  }
+  for (LiquidCoeff &c : coeffs) c.set_film_bound(film_lmax_fixed);
+  return status;
 }

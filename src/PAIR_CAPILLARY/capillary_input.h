@@ -48,8 +48,16 @@ class LiquidInput : protected Pointers {
   // which of the liquid rules some wet type pair uses (capillary_liquid_rules.h)
   int any_film() const;
   int any_migration() const;
-  // VOLUME_FILM pairs without a cap: the bound of their volume from the largest film
-  void set_film_bounds(double lmax);
+  // VOLUME_FILM pairs without a cap: their implicit cap 2 F x L_max.  L_max is fixed at
+  // the first set-up where lmax_now (the largest film present, or given to new atoms) is
+  // > 0 and kept for the rest of the simulation: across runs, in restart files, until a
+  // pair_coeff with 'volume film F' and no 'max' is given again.  Returns 1 when it was
+  // fixed by this call, -1 when lmax_now exceeds the L_max in force (films have grown or
+  // been set larger since), else 0.
+  int set_film_bounds(double lmax_now);
+  double film_lmax() const { return film_lmax_fixed; }
+  // the pair_coeff line (as given, without the command) that last set type pair i,j
+  std::string coeff_line(int i, int j) const;
 
   // ---- pair_coeff ----
   // parses and stores the liquid keywords; returns the other words (the two type
@@ -79,6 +87,8 @@ class LiquidInput : protected Pointers {
   std::vector<Capillary::LiquidCoeff> coeffs;    // (nt+1)^2, index i*(nt+1)+j
   Capillary::LiquidCoeff &lcw(int i, int j) { return coeffs[i * (nt + 1) + j]; }
   std::vector<std::string> coeff_history;
+  double film_lmax_fixed;      // L_max of the implicit film cap, 0: not fixed yet
+  double film_lmax_restart;    // read from a restart file, applied after the replay
   // surface tension, viscosity and contact angle (degrees) of a named liquid
   void lookup_liquid(const char *cmd, const std::string &name, const std::string &file,
                      double &gamma, double &eta, double &theta_deg);

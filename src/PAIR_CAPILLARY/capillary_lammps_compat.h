@@ -139,6 +139,17 @@ struct Contact {
 };
 Contact granular_contact(LAMMPS_NS::PairGranular *p, int i, int j);
 
+// the group of 'comm_modify group' (0: all), which Comm keeps protected in every
+// version: read through a member pointer taken in a derived class (never made), the
+// one access the language allows without a change to LAMMPS
+struct BorderGroupReader : public LAMMPS_NS::Comm {
+  static int of(const LAMMPS_NS::Comm *c) { return c->*(&BorderGroupReader::bordergroup); }
+};
+inline int border_group(const LAMMPS_NS::Comm *c)
+{
+  return BorderGroupReader::of(c);
+}
+
 }    // namespace CapillaryCompat
 
 #endif

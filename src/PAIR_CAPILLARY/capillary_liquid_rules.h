@@ -20,6 +20,9 @@
 
 #include "capillary_law.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace Capillary {
 
 // ---------------------------------------------------------------- volume of a new bridge
@@ -72,6 +75,43 @@ inline double migrating_part(double h, double c) { return c * h; }
 // what each of the n recipient bridges of an atom receives of the total m it sends:
 // equal parts (MercuryDPM: perContactVolume)
 inline double per_recipient(double m, int n) { return n > 0 ? m / n : 0.0; }
+
+// this step's ruptures of the atoms of one rank, credited in a canonical order: each
+// atom's parts in partner-ID order, whatever order the ruptures were found or arrived in
+// (ranks, comm_style tiled's order of messages), so that the sums have the same bits on
+// any decomposition.  Per part: h, the atom's part of the bridge (rupture_part); c, the
+// fraction that migrates; dcarried, what the liquid the atom carries changes by (its part
+// less the share it paid).  Tag: the partner's ID type.
+template <typename Tag> struct RupturePart {
+  int a;
+  Tag partner;
+  double h, c, dcarried;
+  bool operator<(const RupturePart &o) const
+  {
+    return a < o.a || (a == o.a && partner < o.partner);
+  }
+};
+
+// sorts the parts, then for each atom a: film[a] += h - c h and carried[a] += dcarried,
+// part by part in partner order, and calls sent(a, m) with m the sum of what it migrates
+// (in the same order) when m > 0
+template <typename Tag, typename Sent>
+void credit_ruptures(std::vector<RupturePart<Tag>> &parts, double *film, double *carried,
+                     Sent sent)
+{
+  std::sort(parts.begin(), parts.end());
+  for (size_t k = 0; k < parts.size();) {
+    const int a = parts[k].a;
+    double m = 0.0;
+    for (; k < parts.size() && parts[k].a == a; k++) {
+      const double g = migrating_part(parts[k].h, parts[k].c);
+      film[a] += parts[k].h - g;
+      m += g;
+      if (parts[k].dcarried != 0.0) carried[a] += parts[k].dcarried;
+    }
+    if (m > 0.0) sent(a, m);
+  }
+}
 
 // a surviving bridge of volume v, cap vmax, receives g_lo from its lower-ID atom and
 // g_hi from the higher one in the same step.  It takes both up to the cap; the excess

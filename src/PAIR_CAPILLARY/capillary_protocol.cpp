@@ -97,7 +97,7 @@ void MessageBoard::unpack(int n, const int *list, const double *buf)
 
 EventProtocol::EventProtocol(LAMMPS *lmp, const LiquidInput &in, BridgeLinks &l) :
     Pointers(lmp), max_rounds(0), input(in), links(l), fixb(nullptr), liquid_index(-1),
-    rounds_warned(0), canonical(0)
+    rounds_warned(0), cap_warned(0)
 {
 }
 
@@ -116,9 +116,13 @@ EventProtocol::Census EventProtocol::census(int rupt_flag, int cand_flag, int mi
                                             const std::pair<tagint, tagint> &nonfinite,
                                             const BridgeCandidates::Oversize &oversize)
 {
-  if (oversize.lo) cand_flag = 2;
-  int mine[4] = {rupt_flag, cand_flag, missing != 0, nonfinite.first != 0}, tot[4];
-  MPI_Allreduce(mine, tot, 4, MPI_INT, MPI_MAX, world);
+  // a candidate beyond its implicit cap: flag 2 with no cap fixed (ERROR), else a flag
+  // of its own for the one-time WARNING (only until it was given)
+  const int uncapped = oversize.lo && !(oversize.bound > 0.0);
+  if (uncapped) cand_flag = 2;
+  const int capped = oversize.lo && !uncapped && !cap_warned;
+  int mine[5] = {rupt_flag, cand_flag, missing != 0, nonfinite.first != 0, capped}, tot[5];
+  MPI_Allreduce(mine, tot, 5, MPI_INT, MPI_MAX, world);
   fixb->comm_bytes += (double) sizeof(mine);
   if (tot[3]) {
     // the lowest atom ID with a non-finite bridge, and its partner (error path only)
@@ -131,20 +135,35 @@ EventProtocol::Census EventProtocol::census(int rupt_flag, int cand_flag, int mi
                "non-finite value set by the input)", input.style(), all[0], all[1],
                update->ntimestep);
   }
-  if (tot[1] >= 2) {
-    // a film bridge beyond the bound of its pair (error path only): the lowest-ID one
-    tagint lo = oversize.lo ? oversize.lo : MAXTAGINT, loall;
+  if (tot[1] >= 2 || tot[4]) {
+    // the lowest-ID candidate the implicit cap cut, on every rank (rare paths only)
+    const int mine_noted = tot[1] >= 2 ? uncapped : capped;
+    tagint lo = mine_noted ? oversize.lo : MAXTAGINT, loall;
     MPI_Allreduce(&lo, &loall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
     double d[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, dall[5];
-    if (oversize.lo && lo == loall)
+    if (mine_noted && lo == loall)
       d[0] = (double) oversize.hi, d[1] = oversize.v, d[2] = oversize.bound,
       d[3] = MIN(oversize.ti, oversize.tj), d[4] = MAX(oversize.ti, oversize.tj);
     MPI_Allreduce(d, dall, 5, MPI_DOUBLE, MPI_MAX, world);
-    error->all(FLERR, "pair {}: the bridge of atoms {} and {} would hold {:.6g} at step {}, "
-               "more than {:.6g} (2 F x the largest film at the set-up), which the ghost cut-off "
-               "was sized for: add 'max Vmax' to 'volume film F' of pair_coeff {} {}",
-               input.style(), loall, (tagint) dall[0], dall[1], update->ntimestep, dall[2],
-               (int) dall[3], (int) dall[4]);
+    const int ti = (int) dall[3], tj = (int) dall[4];
+    const std::string line = input.coeff_line(ti, tj);
+    if (tot[1] >= 2)
+      error->all(FLERR, "pair {}: the film bridge of atoms {} and {} would hold {:.6g} at step "
+                 "{}, and type pair {} {} has no cap: no atom had liquid at the set-up, and "
+                 "liquid came later other than through fix capillary/wet. Add 'max Vmax' to "
+                 "'volume film F' of 'pair_coeff {}' (for example 2 F x the largest film "
+                 "you give), or set the liquid before the run",
+                 input.style(), loall, (tagint) dall[0], dall[1], update->ntimestep, ti, tj,
+                 line);
+    if (comm->me == 0)
+      error->warning(FLERR, "pair {}: the film bridge of atoms {} and {} (type pair {} {}) took "
+                     "the implicit cap {:.6g} = 2 F x the largest film at the set-up, at step "
+                     "{}, where F (L_i + L_j) = {:.6g}; the rest stays in the films. To choose "
+                     "the cap, add 'max Vmax' to 'volume film F' of 'pair_coeff {}' (for "
+                     "example 2 F x the largest film you expect, or a fraction of a particle's "
+                     "volume); reported once", input.style(), loall, (tagint) dall[0], ti, tj,
+                     dall[2], update->ntimestep, dall[1], line);
+    cap_warned = 1;
   }
   return {tot[0] || tot[1], tot[2], tot[0] >= 2};
 }
@@ -207,22 +226,18 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
 
   // an owned atom's record of the bridge to jtag (radius rj, type tj) ends: its part of
   // the bridge, in proportion to the radii (capillary_liquid_rules.h rupture_part; for
-  // a fixed volume, bit for bit the share it paid), becomes free liquid at once, or, with
-  // film volumes or migration in use, in partner-ID order once all ruptures are known
+  // a fixed volume, bit for bit the share it paid), becomes free liquid once all
+  // ruptures are known, in partner-ID order (credit_outflow): the ruptures judged on
+  // other ranks arrive in an order that comm_style tiled does not fix (issue 33, defect 4)
   auto end_record = [&](int a, tagint jtag, double rj, int tj) {
     const int m = fixb->find_bridge(a, jtag);
     if (m < 0) return 0;
     fixb->mark_changed(a);
     const double s = fixb->share[a][m];
     const double h = Capillary::rupture_part(fixb->volume[a][m], radius[a], rj);
-    if (h != s) fixb->carried[a] += h - s;    // the atom now owns its part, not its share
-    if (canonical) {
-      const Capillary::LiquidCoeff &lq = input.lc(type[a], tj);
-      const double c = lq.migration == Capillary::MIGRATE_BRIDGES ? lq.cdist : 0.0;
-      outflow.push_back({a, jtag, h, c});
-    } else {
-      liq[a] += h;
-    }
+    const Capillary::LiquidCoeff &lq = input.lc(type[a], tj);
+    const double c = lq.migration == Capillary::MIGRATE_BRIDGES ? lq.cdist : 0.0;
+    outflow.push_back({a, jtag, h, c, h - s});
     double v;
     fixb->remove_bridge(a, jtag, v);
     return 1;
@@ -260,7 +275,7 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
   if (!force->newton_pair && touched) links.make_again();
   // every rupture of an owned atom is known: their liquid goes to the films and, with
   // migration bridges, to the atoms' surviving bridges (one more delivery)
-  if (canonical) credit_outflow(migrate);
+  credit_outflow(migrate);
 
   // 4. the ledgers in partner order, one entry per pair; where each atom's starts
   Capillary::sort_ledgers(ledger);
@@ -367,10 +382,10 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
 }
 
 /* ----------------------------------------------------------------------
-   the liquid of this step's ruptures (film volumes or migration in use),
-   once every rupture of every owned atom is known, atom by atom in
-   partner-ID order, so that the sums have the same bits on any
-   decomposition and whatever the order the ruptures were found in:
+   the liquid of this step's ruptures, once every rupture of every owned
+   atom is known, atom by atom in partner-ID order, so that the sums have
+   the same bits on any decomposition, with either comm_style, and whatever
+   the order the ruptures were found or arrived in:
      - its part h of each ruptured bridge, less what migrates, goes to the
        film (all of h for a 'migration radii' pair);
      - what migrates (the fraction c of h, MercuryDPM's distribution
@@ -387,18 +402,9 @@ void EventProtocol::credit_outflow(int migrate)
   const tagint *tag = atom->tag;
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
-  std::sort(outflow.begin(), outflow.end());
   inflow.clear();
   if (migrate) board.reset(nlocal + atom->nghost);
-  for (size_t k = 0; k < outflow.size();) {
-    const int a = outflow[k].a;
-    double sent = 0.0;
-    for (; k < outflow.size() && outflow[k].a == a; k++) {
-      const double g = Capillary::migrating_part(outflow[k].h, outflow[k].c);
-      liq[a] += outflow[k].h - g;
-      sent += g;
-    }
-    if (!(sent > 0.0)) continue;
+  Capillary::credit_ruptures(outflow, liq, fixb->carried, [&](int a, double sent) {
     int n = 0;
     for (int m = 0; m < fixb->nbridge[a]; m++) {
       const int j = links.closest_partner(a, fixb->partner[a][m]);
@@ -406,7 +412,7 @@ void EventProtocol::credit_outflow(int migrate)
     }
     if (n == 0) {
       liq[a] += sent;
-      continue;
+      return;
     }
     const double g = Capillary::per_recipient(sent, n);
     for (int m = 0; m < fixb->nbridge[a]; m++) {
@@ -417,7 +423,7 @@ void EventProtocol::credit_outflow(int migrate)
       if (j < nlocal) inflow.push_back({j, tag[a], type[a], 0.0, g});
       else board.post(j, MessageBoard::MIGRATE, tag[a], g, (double) type[a]);
     }
-  }
+  });
   if (migrate) migrate_liquid();
 }
 

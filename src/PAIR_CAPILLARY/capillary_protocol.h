@@ -16,10 +16,10 @@
               ghost partners delivered the same way;
      commit   records, liquid and counters, and the ghosts' copies of the
               liquid and bridge counts of the atoms that changed.
-   The liquid of ruptures goes to each atom's film (its radius part); with
-   film volumes or migration in use, atom by atom in partner-ID order once
-   every rupture is known, and with 'migration bridges' partly into the
-   atom's surviving bridges (MIGRATE messages, one more delivery; issue 24).
+   The liquid of ruptures goes to each atom's film (its radius part), atom
+   by atom in partner-ID order once every rupture is known, and with
+   'migration bridges' partly into the atom's surviving bridges (MIGRATE
+   messages, one more delivery; issue 24).
    Owns the message board, the ledgers, the round counters and this step's
    rupture parts and migration flows.
    Calls: the store (records), links (map lookups, new links, migrated
@@ -35,6 +35,7 @@
 #include "capillary_candidates.h"
 #include "capillary_events.h"
 #include "capillary_links.h"
+#include "capillary_liquid_rules.h"
 
 #include <utility>
 #include <vector>
@@ -84,7 +85,8 @@ class EventProtocol : protected Pointers {
   // the per-step reduction: are there ruptures or candidates anywhere, partners missing,
   // non-finite bridges (an ERROR naming the lowest-ID one)?  The flags are 0/1, and 2 for
   // ruptures of a 'migration bridges' pair (migrate: the migration step runs) and for a
-  // film bridge beyond what the ghost cut-off was sized for (an ERROR).  Collective.
+  // film bridge of a pair with no cap yet (an ERROR); a fifth flag says that the implicit
+  // cap of a film pair cut a candidate (a WARNING, once).  Collective.
   struct Census {
     int events, missing, migrate;
   };
@@ -99,10 +101,6 @@ class EventProtocol : protected Pointers {
                int migrate = 0);
   int max_rounds;    // the most rounds a step has needed
   static constexpr int MAX_ROUNDS = 32;
-  // film volumes or migration in use: the liquid of ruptures is credited atom by atom
-  // in partner-ID order (the same bits on any decomposition); otherwise at once, as
-  // found (the order of the study's model, unchanged)
-  void set_canonical(int on) { canonical = on; }
 
  private:
   const LiquidInput &input;
@@ -110,18 +108,11 @@ class EventProtocol : protected Pointers {
   FixCapillaryBridge *fixb;
   int liquid_index;
   int rounds_warned;
+  int cap_warned;    // the implicit film cap's WARNING was given
   std::vector<Capillary::LedgerEntry<tagint>> ledger;    // this step's, of owned atoms
-  // this step's ruptures of owned atoms whose liquid is credited in partner-ID order
-  // (with film volumes or migration: the same bits on any decomposition)
-  struct Outflow {
-    int a;
-    tagint partner;
-    double h, c;    // the atom's part of the bridge, the fraction sent to other bridges
-    bool operator<(const Outflow &o) const
-    {
-      return a < o.a || (a == o.a && partner < o.partner);
-    }
-  };
+  // this step's ruptures of owned atoms, their liquid credited in partner-ID order (the
+  // same bits on any decomposition and in any order of arrival)
+  using Outflow = Capillary::RupturePart<tagint>;
   std::vector<Outflow> outflow;
   // liquid sent into a surviving bridge of owned atom a: by a (own) and its partner
   struct Inflow {
@@ -135,7 +126,6 @@ class EventProtocol : protected Pointers {
     }
   };
   std::vector<Inflow> inflow;
-  int canonical;    // credit ruptures through outflow (film volumes or migration in use)
   void credit_outflow(int migrate);
   void migrate_liquid();
   // carries the board to the owners; vals[0..n) are summed over the ranks in the same

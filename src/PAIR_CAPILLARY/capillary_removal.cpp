@@ -32,6 +32,48 @@ void BridgeRemoval::attach(FixCapillaryBridge *store, int index)
   liquid_index = index;
 }
 
+namespace {
+using MissingPair = BridgeRemoval::MissingPair;
+
+// rendezvous callback: the lowest ID of a pair reported twice, in *ptr (0 if none)
+int twice_reported(int n, char *inbuf, int &flag, int *& /*procs*/, char *& /*outbuf*/, void *ptr)
+{
+  auto *p = reinterpret_cast<MissingPair *>(inbuf);
+  std::sort(p, p + n);
+  tagint &bad = *static_cast<tagint *>(ptr);
+  for (int k = 1; k < n; k++)
+    if (!(p[k - 1] < p[k]) && (bad == 0 || p[k].lo < bad)) bad = p[k].lo;
+  flag = 0;    // nothing goes back
+  return 0;
+}
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   the pairs of IDs of bridges whose partner is not among the ghosts go to a
+   rank chosen by the IDs (comm->rendezvous): a pair reported from both of
+   its atoms means each is alive and out of the other's reach (a short ghost
+   cut-off, or comm_modify group); reported once, the partner was removed.
+   Returns the lowest ID of a pair reported twice (MAXTAGINT: none), on every
+   rank.  Collective; sends only the pairs given
+------------------------------------------------------------------------- */
+
+tagint BridgeRemoval::reported_twice(std::vector<MissingPair> &pairs)
+{
+  const int nprocs = comm->nprocs;
+  std::vector<int> procs;
+  for (const MissingPair &p : pairs)
+    procs.push_back((int) ((p.lo * 2654435761ULL + p.hi) % (unsigned long long) nprocs));
+  tagint bad = 0, badall;
+  char *none = nullptr;
+  comm->rendezvous(0, (int) pairs.size(), reinterpret_cast<char *>(pairs.data()),
+                   sizeof(MissingPair), 0, procs.data(), twice_reported, 0, none,
+                   sizeof(MissingPair), &bad);
+  fixb->comm_bytes += (double) pairs.size() * sizeof(MissingPair);
+  if (bad == 0) bad = MAXTAGINT;
+  MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  return badall;
+}
+
 /* ----------------------------------------------------------------------
    atom IDs renumbered since the last run (delete_atoms compress yes,
    reset_atom_ids, ...): each atom remembers its previous ID (selftag), the
@@ -63,6 +105,21 @@ void BridgeRemoval::follow_renumbering()
   // its new ID may be another atom's old one, so it stays out of the map
   for (int j = nall - 1; j >= 0; j--)
     if (fixb->selftag[j] > 0) old.insert(fixb->selftag[j], j);
+  // a partner whose old ID is not among the own and ghost atoms was removed, unless its
+  // survivor is missing from its side too (the pair, in old IDs, reported twice)
+  std::vector<MissingPair> pairs;
+  for (int i = 0; i < nlocal; i++)
+    for (int m = 0; m < fixb->nbridge[i]; m++) {
+      const tagint jt = fixb->partner[i][m];
+      if (old.first(jt) < 0)
+        pairs.push_back({MIN(fixb->selftag[i], jt), MAX(fixb->selftag[i], jt)});
+    }
+  const tagint badall = reported_twice(pairs);
+  if (badall != MAXTAGINT)
+    error->all(FLERR, "pair {}: the atom whose ID was {} before the renumbering and a bridge "
+               "partner are not among each other's ghost atoms; increase the ghost cutoff "
+               "(comm_modify cutoff) or, with comm_modify group, put every wet atom in that "
+               "group", style_name, badall);
   bigint ended = 0;
   for (int i = 0; i < nlocal; i++) {
     for (int m = fixb->nbridge[i] - 1; m >= 0; m--) {
@@ -107,47 +164,19 @@ void BridgeRemoval::end_bridge_to_removed(int i, int m)
   fixb->remove_bridge(i, fixb->partner[i][m], v);
 }
 
-namespace {
-struct MissingPair {
-  tagint lo, hi;
-  bool operator<(const MissingPair &o) const { return lo < o.lo || (lo == o.lo && hi < o.hi); }
-};
-
-// rendezvous callback: the lowest ID of a pair reported twice, in *ptr (0 if none)
-int twice_reported(int n, char *inbuf, int &flag, int *& /*procs*/, char *& /*outbuf*/, void *ptr)
-{
-  auto *p = reinterpret_cast<MissingPair *>(inbuf);
-  std::sort(p, p + n);
-  tagint &bad = *static_cast<tagint *>(ptr);
-  for (int k = 1; k < n; k++)
-    if (!(p[k - 1] < p[k]) && (bad == 0 || p[k].lo < bad)) bad = p[k].lo;
-  flag = 0;    // nothing goes back
-  return 0;
-}
-}    // namespace
 
 void BridgeRemoval::end_bridges_of_removed_atoms()
 {
-  const int nlocal = atom->nlocal, nprocs = comm->nprocs;
+  const int nlocal = atom->nlocal;
   const tagint *tag = atom->tag;
   std::vector<MissingPair> pairs;
-  std::vector<int> procs;
   for (int i = 0; i < nlocal; i++)
     for (int m = 0; m < fixb->nbridge[i]; m++) {
       const tagint jt = fixb->partner[i][m];
       if (links.closest_partner(i, jt) >= 0) continue;
-      const MissingPair p = {MIN(tag[i], jt), MAX(tag[i], jt)};
-      pairs.push_back(p);
-      procs.push_back((int) ((p.lo * 2654435761ULL + p.hi) % (unsigned long long) nprocs));
+      pairs.push_back({MIN(tag[i], jt), MAX(tag[i], jt)});
     }
-  tagint bad = 0, badall;
-  char *none = nullptr;
-  comm->rendezvous(0, (int) pairs.size(), reinterpret_cast<char *>(pairs.data()),
-                   sizeof(MissingPair), 0, procs.data(), twice_reported, 0, none,
-                   sizeof(MissingPair), &bad);
-  fixb->comm_bytes += (double) pairs.size() * sizeof(MissingPair);
-  if (bad == 0) bad = MAXTAGINT;
-  MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  const tagint badall = reported_twice(pairs);
   if (badall != MAXTAGINT)
     error->all(FLERR, "pair {}: atom {} and a bridge partner are not among each other's ghost "
                "atoms; increase the ghost cutoff (comm_modify cutoff) or, with comm_modify "

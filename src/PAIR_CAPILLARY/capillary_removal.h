@@ -40,6 +40,11 @@ class BridgeRemoval : protected Pointers {
   void end_bridges_of_removed_atoms();
   // collective; the map must be current.  Returns the drained volume (all ranks).
   double drain_atoms(const std::vector<char> &drain);
+  // the IDs of a bridge whose partner is not among the ghosts (rendezvous record)
+  struct MissingPair {
+    tagint lo, hi;
+    bool operator<(const MissingPair &o) const { return lo < o.lo || (lo == o.lo && hi < o.hi); }
+  };
 
  private:
   std::string style_name;
@@ -47,6 +52,7 @@ class BridgeRemoval : protected Pointers {
   FixCapillaryBridge *fixb;
   int liquid_index;
   void end_bridge_to_removed(int i, int m);
+  tagint reported_twice(std::vector<MissingPair> &pairs);
 };
 
 }    // namespace LAMMPS_NS

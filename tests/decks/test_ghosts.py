@@ -1,8 +1,10 @@
-"""A candidate bridge whose partner is not among its owner's ghosts (issue 23, defect 3).
+"""Bridges and comm_modify group (issue 23, defect 3; issue 33, defect 2).
 comm_modify group sends only the atoms of one group as ghosts: a wet atom outside it is
 seen by its neighbours' ranks but does not see them.  The initial distribution then waited
-for that atom's declaration for ever (the run hung); now the first round's reduction
-stops it with an ERROR that names both remedies, and following the advice (every wet
+for that atom's declaration for ever (the run hung); a bridge of such an atom was seen
+from one side only, which took the other for removed (its record ended, the other kept
+it).  Now every re-neighbouring checks that each wet or bridged atom is in the group and
+stops with an ERROR naming the atom and the remedy, and following the advice (every wet
 atom in the group) gives the bridges of a deck without comm_modify group."""
 import subprocess
 import unittest
@@ -29,8 +31,22 @@ class GhostsMissing(ct.DeckTest):
         except subprocess.TimeoutExpired:
             self.fail("the initial distribution hung")
         err = [l for l in out.splitlines() if l.startswith("ERROR")][0]
-        self.assertIn("have a partner that is not among the wet ghost atoms", err)
-        self.assertIn("with comm_modify group, put every wet atom in that group", err)
+        self.assertIn("atom 51 is wet or bridged but not in group grp of 'comm_modify group'", err)
+        self.assertIn("put every wet atom in that group", err)
+
+    def test_bridged_atom_leaves_the_group(self):
+        # bridges made with every atom in the group; then one bridged atom near a
+        # sub-domain face is left out: its partners' ranks would take it for removed
+        body = (tc.STATS + 'run 0\nprint "CAP n ${nb} ${nf} $(v_tot:%.17g)"\n'
+                "group lone id 13\ngroup grp clear\ngroup grp subtract all lone\n"
+                'variable ne equal f_CAPILLARY_BRIDGES[10]\nrun 10\nprint "CAP e ${ne}"\n')
+        d = deck("type 1").replace(BODY, body)
+        out, _ = ct.run(d, nprocs=2, expect_error=True, timeout=120,
+                        extra_files={"cloud.data": tc.cloud_data()})
+        self.assertGreater(ct.values(out, "n")[0][0], 50, "no bridges: test vacuous")
+        err = [l for l in out.splitlines() if l.startswith("ERROR")][0]
+        self.assertIn("atom 13 is wet or bridged but not in group grp", err)
+        self.assertIn("comm_modify group all", err)
 
     def test_the_advice_works(self):
         ref, _ = ct.run(tc.cloud(body=BODY), nprocs=2, extra_files={"cloud.data": tc.cloud_data()})

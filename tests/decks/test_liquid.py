@@ -306,18 +306,121 @@ class FilmVolume(ct.DeckTest):
         self.assertRel(A[2], films[1] - vmax * films[1] / tot, 1e-14)
         self.assertRel(A[3], tot, 1e-15)
 
-    def test_bridge_beyond_the_cutoff_bound(self):
-        # the ghost cut-off is sized for 2 F x the largest film at the set-up (1e-10 here):
-        # atom 1 (large) gets back more than it paid when its bridge to the small atom 2
-        # ruptures, and its next bridge, to atom 3, would exceed the bound
-        atoms = [(0.0, 0.0, 1.0e-3, L0), (1.2e-3, 0.0, 2.0e-4, L0), (-2.6e-3, 0.0, 1.0e-3, L0)]
-        body = move(2, 2.0) + move(3, 1.0) + "run 7000\n"
-        out, _ = ct.run(atoms_deck(atoms, "capillary 0.073 0 volume film 0.5", body=body),
-                        expect_error=True)
-        err = [l for l in out.splitlines() if l.startswith("ERROR")][0]
-        for frag in ("bridge of atoms 1 and 3", "2 F x the largest film",
-                     "add 'max Vmax' to 'volume film F' of pair_coeff 1 1"):
-            self.assertIn(frag, err)
+    # the implicit cap (issue 33, defect 1): without 'max' the ghost reach is sized for
+    # 2 F x the largest film at the first set-up with liquid, and every film bridge is
+    # capped there.  Atom 1 (large) gets back more than it paid when its bridge to the
+    # small atom 2 ruptures, so its next bridge, to atom 3, would hold F (L_1 + L_3) > 2 F L0
+    CAP_ATOMS = [(0.0, 0.0, 1.0e-3, L0), (1.2e-3, 0.0, 2.0e-4, L0), (-2.6e-3, 0.0, 1.0e-3, L0)]
+    CAP_LIQUID = "capillary 0.073 0 volume film 0.5"
+    CAP_TAIL = liquids_line(3, "A") + bridges_dump("b1")
+
+    def cap_by_hand(self):
+        F = 0.5
+        r1, r2 = self.CAP_ATOMS[0][2], self.CAP_ATOMS[1][2]
+        cap = 2 * F * L0
+        v12 = F * L0 + F * L0               # the initial bridge, at the cap exactly
+        l1 = L0 - F * L0 + share(v12, r1, r2)
+        l3 = L0
+        self.assertGreater(F * (l1 + l3), cap * (1 + 1e-3), "no capping: test vacuous")
+        c = cap / (l1 + l3)                 # film_shares: in proportion to the films
+        return cap, c * l1 + c * l3, l1 - c * l1, l3 - c * l3
+
+    def test_implicit_cap(self):
+        body = move(2, 2.0) + move(3, 1.0) + "run 7000\n" + self.CAP_TAIL
+        out, wd = ct.run(atoms_deck(self.CAP_ATOMS, self.CAP_LIQUID, body=body))
+        cap, v13, l1, l3 = self.cap_by_hand()
+        br = read_bridges(os.path.join(wd, "b1.dump"))
+        self.assertEqual(list(br), [(1, 3)])
+        self.assertRel(br[(1, 3)][1], v13, 1e-15, "bridge 1-3 at the cap")
+        self.assertRel(br[(1, 3)][1], cap, 1e-15)
+        A = liquids(out, wd, 3, "A")
+        self.assertRel(A[1], l1, 1e-15, "L1")
+        self.assertRel(A[3], l3, 1e-15, "L3: the rest stays in the film")
+        self.assertRel(A[4], 3 * L0, 1e-15, "liquid balance")
+        self.assertIn("film bridges without 'max' are capped at 2 F x 1e-10", out)
+        warn = [l for l in out.splitlines() if "took the implicit cap" in l]
+        self.assertEqual(len(warn), 1, "the WARNING is given once")
+        for frag in ("atoms 1 and 3", "'pair_coeff * * hooke", "volume film 0.5'",
+                     "add 'max Vmax'"):
+            self.assertIn(frag, warn[0])
+
+    def test_implicit_cap_is_kept_across_runs_and_restart(self):
+        # a run split in two, and a restart between the halves, give the bridges and films
+        # of one run: the cap stays that of the first set-up although the largest film at
+        # the second one (atom 1's, 4/3 L0) is larger
+        moves = move(2, 2.0) + move(3, 1.0)
+        deck = lambda body: atoms_deck(self.CAP_ATOMS, self.CAP_LIQUID, body=moves + body)
+        one, w1 = ct.run(deck("run 7000\n" + self.CAP_TAIL))
+        two, w2 = ct.run(deck("run 3500\nrun 3500\n" + self.CAP_TAIL))
+        first, w3 = ct.run(deck("run 3500\nwrite_restart h.restart\n"))
+        rdeck = ct.header() + """
+units si
+atom_style sphere
+atom_modify map array
+read_restart h.restart
+comm_modify vel yes
+fix liq all property/atom d_liquid ghost yes
+neighbor 2e-4 bin
+neigh_modify every 1 delay 0 check yes
+compute br all capillary/bridges
+variable nb equal f_CAPILLARY_BRIDGES[1]
+variable tot equal f_CAPILLARY_BRIDGES[8]
+timestep 1e-7
+""" + moves + "run 3500\n" + self.CAP_TAIL
+        second, _ = ct.run(rdeck, workdir=w3)
+        ref = liquids(one, w1, 3, "A")
+        vref = read_bridges(os.path.join(w1, "b1.dump"))[(1, 3)][1]
+        self.assertRel(vref, self.cap_by_hand()[0], 1e-15)
+        self.assertEqual(two.count("are capped at 2 F x"), 1, "the cap was fixed again")
+        self.assertNotIn("are capped at 2 F x", second, "the restart fixed the cap again")
+        for out, wd, what in ((two, w2, "run split in two"), (second, w3, "restart")):
+            with self.subTest(what):
+                self.assertEqual(liquids(out, wd, 3, "A"), ref)
+                self.assertEqual(read_bridges(os.path.join(wd, "b1.dump"))[(1, 3)][1], vref)
+
+
+class RuptureOrder(ct.DeckTest):
+    """A fixed-volume bridge's liquid at rupture goes back to each atom in partner-ID order
+    (issue 33, defect 4): atom 2 loses its bridges to 1 and 3 in one step, 1 judged on
+    another rank (a RUPTURE message) and 3 on its own; the sums (L + h_21) + h_23 and
+    (L + h_23) + h_21 differ in the last bit for these radii and films, so the bits of
+    L_2 tell the order, on 1 rank and on 4 under comm_style tiled (rcb), twice."""
+
+    R = {1: 0.9e-3, 2: 1.0e-3, 3: 1.05e-3, 4: 0.8e-3}
+    L = 1.3e-10
+
+    def run_star(self, nprocs=1, tiled=False):
+        r, L = self.R, self.L
+        atoms = [(X2 - r[1] - r[2], 0.0, r[1], L), (X2, 0.0, r[2], L),
+                 (X2 + r[2] + r[3], 0.0, r[3], L), (X2, r[2] + r[4], r[4], L)]
+        comm = "comm_style tiled\nbalance 1.0 rcb\n" if tiled else ""
+        body = (comm + move(1, -0.3) + move(3, 0.3) +
+                'fix pr all print 50 "CAP t $(step) ${nb}" screen yes\n' +
+                "run 12000\n" + liquids_line(4, "A"))
+        deck = atoms_deck(atoms, f"capillary 0.073 0 volume {V!r}", body=body)
+        if tiled:
+            deck = deck.replace("units si\n", "units si\nnewton off\n", 1)
+        return ct.run(deck, nprocs=nprocs)
+
+    def test_partner_order_on_any_ranks(self):
+        r, L = self.R, self.L
+        l2 = L - share(V, r[2], r[1]) - share(V, r[2], r[3]) - share(V, r[2], r[4])
+        h21, h23 = share(V, r[2], r[1]), share(V, r[2], r[3])
+        self.assertNotEqual((l2 + h21) + h23, (l2 + h23) + h21, "the orders agree: vacuous")
+        want = (l2 + h21) + h23
+        runs = [("serial", 1, False), ("tiled 4 ranks", 4, True), ("tiled 4 ranks again", 4, True)]
+        for what, npr, tiled in runs:
+            with self.subTest(what):
+                out, wd = self.run_star(npr, tiled)
+                if tiled:
+                    self.assertIn("4 MPI tasks", out.replace("with 4", "4"))
+                t = ct.values(out, "t")
+                self.assertEqual(t[0][1], 3.0)
+                self.assertNotIn(2.0, [row[1] for row in t], "the two ruptures are one step")
+                self.assertEqual(t[-1][1], 1.0)
+                A = liquids(out, wd, 4, "A")
+                self.assertEqual(A[2], want, "L2: partner 1's part first, then 3's")
+                self.assertRel(A[5], 4 * L, 1e-15, "liquid balance")
 
 
 class Tallies(ct.DeckTest):

@@ -146,32 +146,30 @@ struct Graph {
 
 void migrate(Graph &g, std::vector<std::pair<int, int>> rupt, double c, double vmax)
 {
-  std::vector<std::vector<std::pair<int, double>>> parts(g.n);    // atom -> (partner, h)
+  // the parts in the order the ruptures are presented: the engine's credit_ruptures
+  // must put them in order itself
+  std::vector<RupturePart<long>> parts;
+  std::vector<double> carried(g.n, 0.0);
   for (auto &b : rupt) {
     const double v = g.vol.at(b);
     g.vol.erase(b);
-    parts[b.first].push_back({b.second, rupture_part(v, g.radius[b.first], g.radius[b.second])});
-    parts[b.second].push_back({b.first, rupture_part(v, g.radius[b.second], g.radius[b.first])});
+    parts.push_back({b.first, b.second, rupture_part(v, g.radius[b.first], g.radius[b.second]), c,
+                     0.0});
+    parts.push_back({b.second, b.first, rupture_part(v, g.radius[b.second], g.radius[b.first]), c,
+                     0.0});
   }
   std::map<std::pair<int, int>, std::pair<double, double>> sent;    // bridge -> (g_lo, g_hi)
-  for (int a = 0; a < g.n; a++) {
-    std::sort(parts[a].begin(), parts[a].end());
-    double m = 0.0;
-    for (auto &p : parts[a]) {
-      const double gm = migrating_part(p.second, c);
-      g.film[a] += p.second - gm;
-      m += gm;
-    }
+  credit_ruptures(parts, g.film.data(), carried.data(), [&](int a, double m) {
     std::vector<std::pair<int, int>> mine;
     for (auto &e : g.vol)
       if (e.first.first == a || e.first.second == a) mine.push_back(e.first);
     if (mine.empty()) {
       g.film[a] += m;
-      continue;
+      return;
     }
     const double each = per_recipient(m, (int) mine.size());
     for (auto &b : mine) (b.first == a ? sent[b].first : sent[b].second) = each;
-  }
+  });
   for (auto &e : sent) {
     const MergedBridge r = merge_into_bridge(g.vol[e.first], vmax, e.second.first, e.second.second);
     g.vol[e.first] = r.v;
