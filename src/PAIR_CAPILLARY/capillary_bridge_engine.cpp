@@ -130,6 +130,7 @@ void BridgeEngine::init_style(const double *maxrad_dynamic, const double *maxrad
   candidates.init(maxrad_dynamic, maxrad_frozen, fixb, liquid_index);
   protocol.attach(fixb, liquid_index);
   removal.attach(fixb, liquid_index);
+  if (liquid_active) warn_liquid_volume();
   if (liquid_active) reach.init(maxrad_dynamic, maxrad_frozen);
 
   // fix adapt may change radii (and masses) at every step: the bridge constants
@@ -356,4 +357,41 @@ double BridgeEngine::drain_atoms(const std::vector<char> &drain)
 double BridgeEngine::memory_usage() const
 {
   return links.memory_usage() + input.memory_usage();
+}
+
+/* ----------------------------------------------------------------------
+   d_liquid is an absolute volume per atom; a LIGGGHTS deck gives the liquid
+   as a percentage of the particle volume (surfaceLiquidContentInitial), and
+   that number typed into d_liquid is most often larger than the particle
+   itself.  Said once, before the reach (sized from the films) can stop the
+   run on a bridge longer than the box.
+------------------------------------------------------------------------- */
+
+void BridgeEngine::warn_liquid_volume()
+{
+  if (volume_warned) return;
+  const double *liq = atom->dvector[liquid_index];
+  const double *radius = atom->radius;
+  tagint bad = MAXTAGINT, badall;
+  double val[2] = {0.0, 0.0};
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double vp = 4.0 * Capillary::PI / 3.0 * radius[i] * radius[i] * radius[i];
+    if (liq[i] > vp && atom->tag[i] < bad) {
+      bad = atom->tag[i];
+      val[0] = liq[i];
+      val[1] = vp;
+    }
+  }
+  MPI_Allreduce(&bad, &badall, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (badall == MAXTAGINT) return;
+  volume_warned = 1;
+  double all[2];
+  if (bad != badall) val[0] = val[1] = 0.0;
+  MPI_Allreduce(val, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me == 0)
+    error->warning(FLERR, "pair {}: atom {} has d_liquid {:.6g}, more than its own volume "
+                   "4/3 pi r^3 = {:.6g}: d_liquid is an absolute volume per atom (distance^3 "
+                   "units), not a percentage; LIGGGHTS's surfaceLiquidContent c (per cent of "
+                   "the solid volume) is d_liquid = c/100 x 4/3 pi r^3 (reported once)",
+                   style(), badall, all[0], all[1]);
 }

@@ -149,6 +149,10 @@ class BridgeEngine : protected Pointers {
   void setup_liquid();
   void rebuild();    // collective: links (map, ghosts' liquid) and the laws' ranges
   void fill_shares();
+  // a d_liquid larger than the atom's own volume (a percentage typed as a volume?):
+  // a WARNING once, at the first init that sees one (collective)
+  int volume_warned = 0;
+  void warn_liquid_volume();
 };
 
 }    // namespace LAMMPS_NS

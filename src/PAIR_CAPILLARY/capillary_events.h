@@ -37,6 +37,7 @@ template <class Tag> struct LedgerEntry {
   char open;       // not yet decided
   char mine, mine_pays;        // declared by this atom this round, and whether it can pay
   char theirs, theirs_pays;    // declared by the partner this round, and whether it can pay
+  double kept = 0.0;           // the engine's: what a cap keeps of the atom's film out of it
   // ledgers of several atoms in one array: by atom, then by partner
   bool operator<(const LedgerEntry &o) const
   {

@@ -258,6 +258,12 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
   // which the rupture judged by the lower ID's owner ends: the links are made again
   // at the next step (this step skips it, its record being gone)
   if (!force->newton_pair && touched) links.make_again();
+  // what a cap keeps out of each film bridge, atom by atom: F L - the share (0 uncapped),
+  // from the films of the start of the step, which the ruptures have not yet credited
+  for (Entry &e : ledger) {
+    const Capillary::LiquidCoeff &lq = input.lc(type[e.i], type[e.j]);
+    if (lq.vrule == Capillary::VOLUME_FILM) e.kept = MAX(0.0, lq.film * liq[e.i] - e.share);
+  }
   // every rupture of an owned atom is known: their liquid goes to the films and, with
   // migration bridges, to the atoms' surviving bridges (one more delivery)
   if (canonical) credit_outflow(migrate);
@@ -346,6 +352,8 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
           if (liq[a] < 0.0) liq[a] = 0.0;
           fixb->mark_changed(a);
           if (tag[a] < e.partner) counts[1]++;
+          fixb->vcapped_local += e.kept;
+          if (e.kept > 0.0 && tag[a] < e.partner) fixb->ncapped_local += 1.0;
           // e.j: the partner's image the pair was found with (received offers: the
           // closest, looked up on arrival)
           links.add(a, e.j, e.v);
@@ -408,6 +416,7 @@ void EventProtocol::credit_outflow(int migrate)
       liq[a] += sent;
       continue;
     }
+    fixb->vmigrated_local += sent;
     const double g = Capillary::per_recipient(sent, n);
     for (int m = 0; m < fixb->nbridge[a]; m++) {
       const tagint q = fixb->partner[a][m];
@@ -461,6 +470,8 @@ void EventProtocol::migrate_liquid()
     fixb->volume[a][m] = r.v;
     fixb->share[a][m] += lo ? r.take_lo : r.take_hi;
     liq[a] += lo ? r.back_lo : r.back_hi;
+    fixb->vcapped_local += lo ? r.back_lo : r.back_hi;
+    if (lo && r.back_lo + r.back_hi > 0.0) fixb->ncapped_local += 1.0;
     fixb->mark_changed(a);
     if (r.v != vold) links.volume_changed(a);
   }

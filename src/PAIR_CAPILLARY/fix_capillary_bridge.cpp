@@ -12,6 +12,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "force.h"
 #include "memory.h"
 #include "modify.h"
 #include "update.h"
@@ -27,7 +28,7 @@ using namespace FixConst;
 FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr), share(nullptr),
     carried(nullptr), selftag(nullptr), wcap_local(0.0), wlub_local(0.0), tally(0),
-    ftally(nullptr), fprev(nullptr), comm_mode(COMM_LIQUID), board(nullptr),
+    tally_warned(0), vmigrated_local(0.0), ncapped_local(0.0), vcapped_local(0.0), ftally(nullptr), fprev(nullptr), comm_mode(COMM_LIQUID), board(nullptr),
     comm_rmode(REVERSE_BOARD), comm_bytes(0.0), comm_steps(0), nbridge_out(nullptr),
     leaving(nullptr), nmax_grown(0), vector_stamp(-1)
 {
@@ -46,7 +47,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
 
   // global vector: see compute_vector()
   vector_flag = 1;
-  size_vector = 15;
+  size_vector = 18;
   global_freq = 1;
   extvector = 0;
   // per-atom vector: number of bridges
@@ -193,12 +194,21 @@ void FixCapillaryBridge::update_output()
    12, 13 bytes the liquid model packed for communication per force call
    in this run, largest rank and mean over ranks;
    14, 15 work done so far by the capillary and by the lubrication forces
-   (pair_style ... tally yes; 0 otherwise)
+   (pair_style ... tally yes; 0 otherwise, with a warning once);
+   16 liquid migrated into other bridges, 17 bridges that took the cap,
+   18 liquid the cap kept in the films (all cumulative)
 ------------------------------------------------------------------------- */
 
 double FixCapillaryBridge::compute_vector(int n)
 {
   const double perstep = comm_steps > 0 ? comm_bytes / (double) comm_steps : 0.0;
+  if ((n == 13 || n == 14) && !tally && !tally_warned) {
+    tally_warned = 1;
+    if (comm->me == 0)
+      error->warning(FLERR, "pair {}: f_{}[{}] (the work of the {} forces) is 0 without "
+                     "'pair_style {} ... tally yes' (reported once)", force->pair_style, id,
+                     n + 1, n == 13 ? "capillary" : "lubrication", force->pair_style);
+  }
   if (n == 11) {
     // the busiest rank: a reduction of its own, only when this element is asked for
     double v;
@@ -211,14 +221,15 @@ double FixCapillaryBridge::compute_vector(int n)
   if (in_run && vector_stamp == update->ntimestep) return vector_cache[n];
   const int nlocal = atom->nlocal;
   const double *liq = (liquid_index >= 0) ? atom->dvector[liquid_index] : nullptr;
-  double one[8] = {0.0, 0.0, 0.0, vremoved_local, vadded_local, perstep, wcap_local, wlub_local},
-         all[8];
+  double one[11] = {0.0,        0.0,        0.0,        vremoved_local,  vadded_local, perstep,
+                    wcap_local, wlub_local, vmigrated_local, ncapped_local, vcapped_local},
+         all[11];
   for (int i = 0; i < nlocal; i++) {
     one[0] += nbridge[i];
     for (int m = 0; m < nbridge[i]; m++) one[1] += volume[i][m];
     if (liq) one[2] += liq[i];
   }
-  MPI_Allreduce(one, all, 8, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(one, all, 11, MPI_DOUBLE, MPI_SUM, world);
   // each bridge is stored on both of its atoms
   all[0] *= 0.5;
   all[1] *= 0.5;
@@ -238,6 +249,9 @@ double FixCapillaryBridge::compute_vector(int n)
   v[12] = all[5] / comm->nprocs;
   v[13] = all[6];
   v[14] = all[7];
+  v[15] = all[8];
+  v[16] = all[9];
+  v[17] = all[10];
   vector_stamp = in_run ? update->ntimestep : -1;
   return v[n];
 }
@@ -373,26 +387,28 @@ int FixCapillaryBridge::unpack_exchange(int nlocal, double *buf)
 void FixCapillaryBridge::write_restart(FILE *fp)
 {
   const double removed = removed_liquid(), added = added_liquid();
-  double w[2] = {wcap_local, wlub_local}, wall[2];
-  MPI_Allreduce(w, wall, 2, MPI_DOUBLE, MPI_SUM, world);
-  // the mark of the layout is in maxbridge (1 to 1000): -(maxbridge + 2000) for this one
-  // of 11 values, -maxbridge for the 9 values before the energy tallies, +maxbridge
-  // for the 6 values of the first files
-  double list[11] = {(double) nformed, (double) nruptured, (double) ndrained,
-                     vdrained,         (double) initialised, -(double) (maxbridge + 2000),
+  double w[5] = {wcap_local, wlub_local, vmigrated_local, ncapped_local, vcapped_local}, wall[5];
+  MPI_Allreduce(w, wall, 5, MPI_DOUBLE, MPI_SUM, world);
+  // the mark of the layout is in maxbridge (1 to 1000): -(maxbridge + 4000) for this one
+  // of 14 values, -(maxbridge + 2000) for the 11 values before the liquid rules'
+  // counters, -maxbridge for the 9 values before the energy tallies, +maxbridge for the
+  // 6 values of the first files
+  double list[14] = {(double) nformed, (double) nruptured, (double) ndrained,
+                     vdrained,         (double) initialised, -(double) (maxbridge + 4000),
                      removed,          (double) nended,      added,
-                     wall[0],          wall[1]};
+                     wall[0],          wall[1],              wall[2],
+                     wall[3],          wall[4]};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 11, fp);
+    fwrite(list, sizeof(double), 14, fp);
   }
 }
 
 void FixCapillaryBridge::restart(char *buf)
 {
   auto list = (double *) buf;
-  const int n = (list[5] < -1500.0) ? 11 : (list[5] < 0.0) ? 9 : 6;
+  const int n = (list[5] < -3500.0) ? 14 : (list[5] < -1500.0) ? 11 : (list[5] < 0.0) ? 9 : 6;
   nformed = (bigint) list[0];
   nruptured = (bigint) list[1];
   ndrained = (bigint) list[2];
@@ -404,7 +420,10 @@ void FixCapillaryBridge::restart(char *buf)
   nended = (n >= 8) ? (bigint) list[7] : 0;
   wcap_local = (n >= 11 && comm->me == 0) ? list[9] : 0.0;
   wlub_local = (n >= 11 && comm->me == 0) ? list[10] : 0.0;
-  const int mb = static_cast<int>(fabs(list[5])) - (n == 11 ? 2000 : 0);
+  vmigrated_local = (n >= 14 && comm->me == 0) ? list[11] : 0.0;
+  ncapped_local = (n >= 14 && comm->me == 0) ? list[12] : 0.0;
+  vcapped_local = (n >= 14 && comm->me == 0) ? list[13] : 0.0;
+  const int mb = static_cast<int>(fabs(list[5])) - (n == 14 ? 4000 : n == 11 ? 2000 : 0);
   if (mb > maxbridge)
     error->all(FLERR, "pair granular/capillary: restart has maxbridge {} > {}; "
                "use pair_style granular/capillary maxbridge {}", mb, maxbridge, mb);

@@ -56,6 +56,13 @@ class FixCapillaryBridge : public Fix {
   // (6 doubles each: capillary xyz, lubrication xyz; allocated only when on)
   double wcap_local, wlub_local;
   int tally;
+  int tally_warned;    // outputs 14-15 read without 'tally yes' (warned once)
+  // the liquid rules acting (outputs 16-18), this rank's part, summed for output and
+  // restart: liquid sent by ruptures into other bridges (migration bridges), bridges that
+  // took their type pair's cap (formed at it, or filled to it by migration; counted by
+  // the owner of the lower ID), liquid the cap kept in the films (out of a new bridge, or
+  // the excess of migration sent back)
+  double vmigrated_local, ncapped_local, vcapped_local;
   double **ftally, **fprev;
   void enable_tally(int on);
 
@@ -124,7 +131,7 @@ class FixCapillaryBridge : public Fix {
   bool outside_box(int i) const;
   // compute_vector: the reduced values of this step, one reduction for all elements
   // during a run (outside a run every call sums again: set may have changed d_liquid)
-  double vector_cache[15];
+  double vector_cache[18];
   bigint vector_stamp;
   std::vector<char> changed;
   std::vector<int> changed_list;

@@ -53,7 +53,10 @@ void PairGranularCapillary::settings(int narg, char **arg)
     char *end = nullptr;
     const double c = strtod(arg[iarg], &end);
     if (end == arg[iarg] || *end != '\0')
-      error->all(FLERR, "pair_style granular/capillary: cutoff '{}' is not a number", arg[iarg]);
+      error->all(FLERR, "pair_style granular/capillary: cutoff '{}' is not a number, nor a "
+                 "keyword of this pair_style (maxbridge N, formation contact|none, initial "
+                 "yes|no, tally yes|no); the contact model (hooke, hertz/material, ...) and the "
+                 "liquid words (capillary, model, volume, ...) go on pair_coeff", arg[iarg]);
     if (!(c > 0.0) || !std::isfinite(c))
       error->all(FLERR, "Illegal pair_style granular/capillary command: cutoff {} must be "
                  "positive", arg[iarg]);

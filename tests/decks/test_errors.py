@@ -295,5 +295,65 @@ class NamedLiquid(ct.DeckTest):
         self.assertRel(f_explicit[0][0], ct.cap_force(gap, gamma, theta, V, R1, R2), 1e-9)
 
 
+
+class HelpfulErrors(ErrorCase):
+    """Words of another code's syntax get an ERROR that lists what is valid (issue 36)."""
+
+    def test_liggghts_model_word_on_pair_style(self):
+        # LIGGGHTS: pair_style gran model hooke/stiffness tangential history ...
+        self.check(deck(style="model hooke/stiffness"),
+                   "cutoff 'model' is not a number",
+                   "maxbridge N, formation contact|none, initial yes|no, tally yes|no",
+                   "go on pair_coeff")
+
+    def test_word_on_gran_hooke_history_capillary(self):
+        text = deck().replace("pair_style granular/capillary",
+                              "pair_style gran/hooke/history/capillary 1e6 NULL 0 NULL 0.3 1 "
+                              "model hooke/stiffness")
+        text = text.replace(f"pair_coeff * * {CONTACT}", "pair_coeff * *")
+        self.check(text, "'model' is neither a number", "limit_damping, maxbridge N")
+
+
+def warnings(out, fragment):
+    return [l for l in out.splitlines() if l.startswith("WARNING") and fragment in l]
+
+
+class Warnings(ct.DeckTest):
+    """WARNINGs for a likely slip, each given once (issue 36)."""
+
+    def test_tallies_read_without_tally_yes(self):
+        thermo = ("thermo_style custom step f_CAPILLARY_BRIDGES[14] f_CAPILLARY_BRIDGES[15]\n"
+                  "thermo 5\nrun 10\nrun 10\n")
+        out, _ = ct.run(deck(extra=thermo))
+        self.assertEqual(len(warnings(out, "tally yes")), 1, out[-3000:])
+        self.assertIn("f_CAPILLARY_BRIDGES[14]", warnings(out, "tally yes")[0])
+        out, _ = ct.run(deck(style="tally yes", extra=thermo))
+        self.assertEqual(warnings(out, "tally yes"), [])
+        # the other outputs do not warn
+        out, _ = ct.run(deck(extra="thermo_style custom step f_CAPILLARY_BRIDGES[1]\nrun 10\n"))
+        self.assertEqual(warnings(out, "tally yes"), [])
+
+    def test_d_liquid_larger_than_the_particle(self):
+        # a LIGGGHTS surfaceLiquidContentInitial (per cent) typed into d_liquid: atom 2
+        # (radius 5e-4 m, 5.2e-10 m^3) is given 5 m^3
+        out, _ = ct.run(deck(liq=(1e-10, 5.0), extra="run 10\nrun 10\n"))
+        w = warnings(out, "absolute volume")
+        self.assertEqual(len(w), 1, out[-3000:])
+        self.assertIn("atom 2 has d_liquid 5", w[0])
+        self.assertIn("c/100 x 4/3 pi r^3", w[0])
+        # with film volumes the reach follows the films and stops the run: the WARNING
+        # comes first
+        out, _ = ct.run(deck(liquid="capillary 0.073 0 volume film 0.05", liq=(5.0, 5.0)),
+                        expect_error=True)
+        lines = out.splitlines()
+        w = [k for k, l in enumerate(lines) if l.startswith("WARNING") and "absolute volume" in l]
+        e = [k for k, l in enumerate(lines) if l.startswith("ERROR")]
+        self.assertEqual(len(w), 1)
+        self.assertIn("atom 1 has d_liquid 5", lines[w[0]])
+        self.assertLess(w[0], e[0])
+        out, _ = ct.run(deck(extra="run 10\n"))
+        self.assertEqual(warnings(out, "absolute volume"), [])
+
+
 if __name__ == "__main__":
     unittest.main()

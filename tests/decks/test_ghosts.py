@@ -40,5 +40,36 @@ class GhostsMissing(ct.DeckTest):
         self.assertGreater(ct.values(ref, "n")[0][0], 50)
 
 
+
+class GhostFlag(ct.DeckTest):
+    """'ghost yes' on fix property/atom d_liquid is not needed (README.md): the pair's
+    bridge store sends the owners' free liquid to the ghosts itself after every
+    re-neighbouring and after every step's bridge events.  A wet cloud on 2 ranks with
+    film volumes and migration, re-neighboured many times, gives the same bridges and the
+    same free liquid of every atom to the last bit with and without the flag."""
+
+    def run_flag(self, ghost):
+        body = (tc.STATS + "run 3000\n"
+                "write_dump all custom liq.dump id d_liquid f_CAPILLARY_BRIDGES "
+                "modify sort id format float %.17g\n"
+                'print "CAP n ${nb} ${nf} ${nr} $(v_tot:%.17g) $(f_CAPILLARY_BRIDGES[16]:%.17g)"\n')
+        d = tc.cloud(body=body).replace(
+            f"capillary 0.073 0 volume {tc.V}",
+            f"capillary 0.073 0 volume film 0.1 max {2 * tc.V} migration bridges 0.5")
+        if not ghost:
+            d = d.replace("d_liquid ghost yes", "d_liquid")
+        self.assertEqual("ghost yes" in d, ghost)
+        out, wd = ct.run(d, nprocs=2, extra_files={"cloud.data": tc.cloud_data()})
+        _, atoms = ct.read_dump(wd + "/liq.dump")
+        return ct.values(out, "n")[-1], atoms
+
+    def test_same_bits_without_ghost_yes(self):
+        (n_yes, a_yes), (n_no, a_no) = self.run_flag(True), self.run_flag(False)
+        self.assertGreater(n_yes[2], 0)        # bridges ruptured: liquid moved
+        self.assertGreater(n_yes[4], 0)        # and migrated
+        self.assertEqual(n_no, n_yes)
+        self.assertEqual(a_no, a_yes)
+
+
 if __name__ == "__main__":
     unittest.main()
