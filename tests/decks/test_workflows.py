@@ -453,6 +453,18 @@ class WetPourLiquidExample(ct.DeckTest):
             # 100 spheres at 3e-10 and 100 at 2e-11
             self.assertRel(added, 100 * 3e-10 + 100 * 2e-11, 1e-9)
             self.assertRel(tot, added, 1e-9)
+            # outputs 16-18: the fixed rule neither migrates nor caps; 'mercury' does both
+            # (films of 3e-10 against a cap of 4e-11, migration bridges 0.8)
+            m = re.search(r"^liquid rules: migrated (\S+), (\S+) bridges took the cap, which "
+                          r"kept (\S+)$", out, re.M)
+            self.assertIsNotNone(m, out[-2000:])
+            mig, capped, kept = (float(x) for x in m.groups())
+            if choice == "fixed":
+                self.assertEqual((mig, capped, kept), (0.0, 0.0, 0.0))
+            else:
+                self.assertGreater(capped, 0)
+                self.assertGreater(kept, 0)
+                self.assertGreater(mig, 0)
 
 
 class DepositAndReplicate(ct.DeckTest):
