@@ -28,7 +28,8 @@ using namespace FixConst;
 FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr), share(nullptr),
     carried(nullptr), selftag(nullptr), wcap_local(0.0), wlub_local(0.0), tally(0),
-    tally_warned(0), vmigrated_local(0.0), ncapped_local(0.0), vcapped_local(0.0), ftally(nullptr), fprev(nullptr), comm_mode(COMM_LIQUID), board(nullptr),
+    tally_warned(0), vmigrated_local(0.0), ncapped_local(0.0), vcapped_local(0.0),
+    ftally(nullptr), fprev(nullptr), comm_mode(COMM_LIQUID), board(nullptr),
     comm_rmode(REVERSE_BOARD), comm_bytes(0.0), comm_steps(0), nbridge_out(nullptr),
     leaving(nullptr), nmax_grown(0), vector_stamp(-1)
 {

@@ -56,9 +56,10 @@ void PairGranHookeHistoryCapillary::settings(int narg, char **arg)
     if (strcmp(arg[iarg], "limit_damping") != 0 && strcmp(arg[iarg], "NULL") != 0 &&
         !utils::is_double(arg[iarg]))
       error->all(FLERR, "Illegal pair_style {} command: '{}' is neither a number (Kn Kt gamma_n "
-                 "gamma_t xmu dampflag, Kt and gamma_t may be NULL) nor a keyword (limit_damping, maxbridge N, formation "
-                 "contact|none, initial yes|no, tally yes|no); the liquid words (capillary, "
-                 "model, volume, ...) go on pair_coeff", STYLE, arg[iarg]);
+                 "gamma_t xmu dampflag; Kt and gamma_t may be NULL) nor a keyword "
+                 "(limit_damping, maxbridge N, formation contact|none, initial yes|no, tally "
+                 "yes|no); the liquid words (capillary, model, volume, ...) go on pair_coeff",
+                 STYLE, arg[iarg]);
     pass.push_back(arg[iarg++]);
   }
   if (pass.size() != 6 && pass.size() != 7)
