@@ -22,9 +22,11 @@
    messages, one more delivery; issue 24).
    Owns the message board, the ledgers, the round counters and this step's
    rupture parts and migration flows.
+   Owns the board (capillary_message_board.h) that the store's reverse comm
+   carries.
    Calls: the store (records), links (map lookups, new links, migrated
-   volumes), the payment rule, the liquid rules (capillary_liquid_rules.h).  Called by: the facade; the store's pack/unpack_reverse_comm call
-   the board.
+   volumes), the payment rule, the liquid rules (capillary_liquid_rules.h).
+   Called by: the facade.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_CAPILLARY_PROTOCOL_H
@@ -33,6 +35,7 @@
 #include "pointers.h"
 
 #include "capillary_candidates.h"
+#include "capillary_message_board.h"
 #include "capillary_events.h"
 #include "capillary_links.h"
 #include "capillary_liquid_rules.h"
@@ -44,37 +47,6 @@ namespace LAMMPS_NS {
 
 class FixCapillaryBridge;
 class LiquidInput;
-
-// messages to the owners of ghost atoms, chained per atom, reset in O(messages)
-class MessageBoard {
- public:
-  // RUPTURE: v = the poster's radius, share = its type; OFFER: volume and share of a
-  // candidate; DECLARE: v = can pay; MIGRATE: v = the liquid the poster sends into
-  // their bridge, share = the poster's type
-  enum { RUPTURE = 1, OFFER = 2, DECLARE = 3, MIGRATE = 4, KINDS = 8 };
-  struct Message {
-    int atom, kind;
-    tagint partner;
-    double v, share;
-  };
-  // doubles per atom of a swap that the store's reverse comm may carry (its
-  // comm_reverse): as many as the force reverse comm of atom_style sphere (3 forces and
-  // 3 torques), so no communication buffer grows for it; a message takes 4
-  static constexpr int SLOT = 6;
-  void reset(int nall);
-  void post(int atom, int kind, tagint partner, double v, double share);
-  const std::vector<Message> &messages() const { return msgs; }
-  // the store's reverse comm: the unsent messages of ghosts first..first+n-1 that fit
-  // in SLOT * n doubles (count, then 4 doubles each); n = 0 packs nothing
-  int pack(int n, int first, double *buf);
-  void unpack(int n, const int *list, const double *buf);
-  bigint pending(int nlocal) const;    // messages on ghosts not yet sent
-
- private:
-  std::vector<Message> msgs;
-  std::vector<char> sent;
-  std::vector<int> head, link, touched;
-};
 
 class EventProtocol : protected Pointers {
  public:

@@ -5,7 +5,7 @@
 
 #include "fix_capillary_bridge.h"
 
-#include "capillary_protocol.h"
+#include "capillary_message_board.h"
 #include "fix_capillary_wet.h"
 
 #include "atom.h"

@@ -115,7 +115,7 @@ class FixCapillaryBridge : public Fix {
   int comm_mode;
   std::vector<tagint> flag;    // per local and ghost atom, for COMM_FLAG
 
-  // the event protocol's message board (capillary_protocol.h), carried from ghost copies
+  // the event protocol's message board (capillary_message_board.h), carried from ghost copies
   // to owners by this fix's fixed-size reverse comm (comm_reverse doubles per atom); or,
   // for the energy tallies, the bridge forces on ghost copies (6 doubles per atom)
   class MessageBoard *board;
