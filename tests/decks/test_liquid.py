@@ -344,6 +344,47 @@ class FilmVolume(ct.DeckTest):
                      "add 'max Vmax'"):
             self.assertIn(frag, warn[0])
 
+    def test_equal_spheres_the_film_grows(self):
+        # the arithmetic of issue 33, defect 1 (the pair doc's example): equal spheres,
+        # F = 0.5, films L0. 2 bridges with 1 (L0, at the start), 3 touches 2 (0.75 L0),
+        # both rupture (2's film becomes 1.125 L0), 1 returns to 2: F (L1 + L2) = 1.0625 L0,
+        # above 2 F L0, so the bridge forms at the cap L0 and 0.0625 L0 stays in the films
+        r = 1.0e-3
+        atoms = [(-2 * r, 0.0, r, L0), (0.0, 0.0, r, L0), (2 * r + 1e-3, 0.0, r, L0)]
+        box = (-6e-3, 6e-3, -3e-3, 3e-3, -3e-3, 3e-3)
+        out17 = 'print "CAP o $(f_CAPILLARY_BRIDGES[17]) $(f_CAPILLARY_BRIDGES[18]:%.17g)"\n'
+        body = (move(3, -1.0) + "run 10100\n" + "unfix mv3\n" + move(1, -1.0) +
+                move(3, 1.0).replace("group g3 id 3\n", "") + "run 6000\n" +
+                liquids_line(3, "B") + "unfix mv1\nunfix mv3\n" +
+                move(1, 1.0).replace("group g1 id 1\n", "") + "run 6100\n" +
+                liquids_line(3, "C") + bridges_dump("b1") + out17)
+        out, wd = ct.run(atoms_deck(atoms, self.CAP_LIQUID, body=body, box=box))
+        F = 0.5
+        l1, l2, l3 = L0 - F * L0, L0 - F * L0, L0           # 1-2 at the start
+        v12, v23 = F * L0 + F * L0, F * l2 + F * l3           # 2-3 on contact
+        l2, l3 = l2 - F * l2, l3 - F * l3
+        self.assertEqual(v23, 0.75 * L0)
+        # both rupture: equal radii, each atom gets half of each bridge back
+        l1, l2, l3 = l1 + v12 / 2, l2 + v12 / 2 + v23 / 2, l3 + v23 / 2
+        self.assertRel(l2, 1.125 * L0, 1e-15)
+        B = liquids(out, wd, 3, "B")
+        self.assertEqual(B[0], 0.0, "both bridges ruptured")
+        for got, want, what in zip(B[1:4], (l1, l2, l3), ("L1", "L2", "L3")):
+            self.assertRel(got, want, 1e-15, what + " after the ruptures")
+        cap = 2 * F * L0
+        self.assertRel(F * (l1 + l2), 1.0625 * L0, 1e-15)
+        c = cap / (l1 + l2)
+        br = read_bridges(os.path.join(wd, "b1.dump"))
+        self.assertEqual(list(br), [(1, 2)])
+        self.assertRel(br[(1, 2)][1], cap, 1e-15, "1-2 formed at the cap")
+        C = liquids(out, wd, 3, "C")
+        for got, want, what in zip(C[1:4], (l1 - c * l1, l2 - c * l2, l3), ("L1", "L2", "L3")):
+            self.assertRel(got, want, 1e-15, what + " after the capped bridge")
+        self.assertRel(C[4], 3 * L0, 1e-15, "liquid balance")
+        n17, v18 = ct.values(out, "o")[0]
+        self.assertEqual(n17, 1.0, "output 17: one bridge took the cap")
+        self.assertRel(v18, F * (l1 + l2) - cap, 1e-12, "output 18: what the cap kept")
+
     def test_implicit_cap_is_kept_across_runs_and_restart(self):
         # a run split in two, and a restart between the halves, give the bridges and films
         # of one run: the cap stays that of the first set-up although the largest film at
