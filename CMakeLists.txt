@@ -4,7 +4,7 @@
 #
 # Without LAMMPS_SOURCE_DIR, LAMMPS 4 Jul 2026 (Debian unstable's source package;
 # -D CAPILLARY_LAMMPS_VERSION=2025|2021 for the others) is fetched and built once by
-# tools/setup-lammps.sh and cached outside this tree (~/.cache/capillary, or
+# tools/lammps/setup-lammps.sh and cached outside this tree (~/.cache/capillary, or
 # $CAPILLARY_CACHE).
 #
 #   cmake --install build --prefix DIR   installs DIR/lib/lammps/plugins/capillaryplugin.so
@@ -34,11 +34,11 @@ if(NOT LAMMPS_SOURCE_DIR)
     set(_cache "$ENV{HOME}/.cache/capillary")
   endif()
   message(STATUS "No LAMMPS_SOURCE_DIR: using LAMMPS ${CAPILLARY_LAMMPS_VERSION} "
-                 "from Debian's source package (tools/setup-lammps.sh)")
+                 "from Debian's source package (tools/lammps/setup-lammps.sh)")
   execute_process(COMMAND ${CMAKE_COMMAND} -E env LAMMPS_VERSION=${CAPILLARY_LAMMPS_VERSION}
-                  bash ${CMAKE_SOURCE_DIR}/tools/setup-lammps.sh RESULT_VARIABLE _rc)
+                  bash ${CMAKE_SOURCE_DIR}/tools/lammps/setup-lammps.sh RESULT_VARIABLE _rc)
   if(NOT _rc EQUAL 0)
-    message(FATAL_ERROR "tools/setup-lammps.sh failed")
+    message(FATAL_ERROR "tools/lammps/setup-lammps.sh failed")
   endif()
   file(STRINGS "${_cache}/lammps-${CAPILLARY_LAMMPS_VERSION}.env" _env)
   foreach(_line ${_env})
@@ -93,7 +93,7 @@ install(TARGETS capillaryplugin LIBRARY DESTINATION lib/lammps/plugins)
 install(FILES ${CMAKE_SOURCE_DIR}/potentials/liquids.capillary DESTINATION share/lammps/potentials)
 
 # ---- pure-physics tools (no LAMMPS) -------------------------------------------
-add_executable(capillary_law_values tools/capillary_law_values.cpp)
+add_executable(capillary_law_values tools/checks/capillary_law_values.cpp)
 target_include_directories(capillary_law_values PRIVATE ${CMAKE_SOURCE_DIR}/src/PAIR_CAPILLARY)
 option(CAPILLARY_BENCH "Build bench/laws_error_cost" ON)
 if(CAPILLARY_BENCH)

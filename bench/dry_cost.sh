@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Cost of granular/capillary on a dry deck (liquid keywords given, no atom wet) against
 # pair granular and gran/hooke/history on the same deck, for each LAMMPS version in
-# VERSIONS (default "2021 2026"; each must be set up: LAMMPS_VERSION=V bash tools/build.sh).
+# VERSIONS (default "2021 2026"; each must be set up: LAMMPS_VERSION=V bash tools/lammps/build.sh).
 # Interleaved repetitions (every version and style once per repetition); prints the
 # median loop times and their ratios, within a version and between versions.
 set -euo pipefail
@@ -13,7 +13,7 @@ tmp=$(mktemp -d)
 declare -A t lmp plug
 for v in $VERSIONS; do
   env_file="$CACHE/lammps-$v.env"
-  [ -f "$env_file" ] || { echo "LAMMPS $v is not set up: LAMMPS_VERSION=$v bash tools/build.sh" >&2; exit 1; }
+  [ -f "$env_file" ] || { echo "LAMMPS $v is not set up: LAMMPS_VERSION=$v bash tools/lammps/build.sh" >&2; exit 1; }
   lmp[$v]=$(sed -n 's/^LMP=//p' "$env_file")
   if [ "$v" = 2026 ]; then plug[$v]=$here/build/capillaryplugin.so; else plug[$v]=$here/build-$v/capillaryplugin.so; fi
 done

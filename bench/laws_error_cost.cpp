@@ -1,7 +1,7 @@
 // Force error of each capillary law against the Young-Laplace reference, and
 // its cost per evaluation, measured side by side in one run.
 //
-//   build/laws_error_cost [nsteps]     (built with the plugin: bash tools/build.sh)
+//   build/laws_error_cost [nsteps]     (built with the plugin: bash tools/lammps/build.sh)
 //
 // Grid (theta = 0): size ratio r in {1, 1.5, 2, 3, 5, 10}; bridge volume
 // V = f (4/3) pi R_small^3, f in {1e-4, 1e-3, 1e-2, 1e-1}; 21 gaps in

@@ -18,7 +18,7 @@
 #   gridx     2 ranks split along x (2 1 1; the default splits z)
 #   best      wallcap0 + prof100 (and the default newton on)
 #   v2021     the defaults on LAMMPS 29 Sep 2021 (its pair granular): LAMMPS_VERSION=2021
-#             bash tools/build.sh first.  2021 cannot read a restart of 2026, so it runs on
+#             bash tools/lammps/build.sh first.  2021 cannot read a restart of 2026, so it runs on
 #             the same recipe's bed prepared by 2021 (bench/out-2021/): the cost compares,
 #             the series does not (the physics check skips it)
 set -euo pipefail

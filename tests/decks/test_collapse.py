@@ -1,4 +1,4 @@
-"""tools/collapse.py without LAMMPS: the study's laws at the point the issue quotes, the
+"""tools/analysis/collapse.py without LAMMPS: the study's laws at the point the issue quotes, the
 pairing of points by scene and nominal xi*I, the fitted alpha of synthetic rates built with
 a known alpha, the verdict of a pair that collapses and of one that does not, and the
 twins (formation on contact, k_n = 10^6) beside their reference runs over one window."""
@@ -9,7 +9,7 @@ import tempfile
 import unittest
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(SRC, "tools"))
+sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
 import collapse  # noqa: E402
 
 

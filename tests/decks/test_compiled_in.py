@@ -1,5 +1,5 @@
 """The same example deck through the plugin and through a LAMMPS with CAPILLARY
-compiled in (tools/build-compiled-in.sh) gives the same result."""
+compiled in (tools/lammps/build-compiled-in.sh) gives the same result."""
 import os
 import shutil
 import subprocess

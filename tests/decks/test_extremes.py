@@ -296,7 +296,7 @@ class HighInertia(ct.DeckTest):
         import tempfile
         src = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
         scene = os.path.join(src, "examples", "agglomerate-shear")
-        sys.path.insert(0, os.path.join(src, "tools"))
+        sys.path.insert(0, os.path.join(src, "tools", "analysis"))
         import agg_analysis
         wd = tempfile.mkdtemp(prefix="captest-highI-")
         plug = ["-var", "load", "0"] if ct.NO_PLUGIN else ["-var", "plugin", ct.PLUGIN]

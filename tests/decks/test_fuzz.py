@@ -6,7 +6,7 @@ compute agglomerate/contacts, d_liquid values and lines of a liquids file.
 
     CAPILLARY_FUZZ_CASES=2000 CAPILLARY_FUZZ_SEED=7 ctest -R deck.fuzz --output-on-failure
 
-(200 cases by default, as CI runs them; `tools/fuzz.sh N [SEED]` runs N.)  The counts of
+(200 cases by default, as CI runs them; `tools/checks/fuzz.sh N [SEED]` runs N.)  The counts of
 each outcome are printed at the end.
 """
 import os

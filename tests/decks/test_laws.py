@@ -1,7 +1,7 @@
 """Capillary laws selected per pair_coeff (model NAME): two particles at
 prescribed gaps; the pair force (compute and single()) must equal the pure
-function, printed by tools/capillary_law_values (built with the tests, no
-LAMMPS).  young-laplace is compared with a direct Young-Laplace solve within
+function, printed by capillary_law_values (tools/checks/capillary_law_values.cpp, built
+with the tests, no LAMMPS).  young-laplace is compared with a direct Young-Laplace solve within
 the table's interpolation error.  Also: restart keeps the model, bad model
 names stop with an ERROR (test_errors.py)."""
 import os

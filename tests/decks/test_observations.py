@@ -1,4 +1,4 @@
-"""tools/observations.py (SPEC 7's observations as checks) on synthetic sweeps (no LAMMPS):
+"""tools/analysis/observations.py (SPEC 7's observations as checks) on synthetic sweeps (no LAMMPS):
 a sweep built with the study's behaviour must pass the checks it satisfies, one built the
 other way round must fail them, and a check the data cannot decide must say so."""
 import math
@@ -8,7 +8,7 @@ import unittest
 
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(SRC, "tools"))
+sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
 import observations as ob  # noqa: E402
 import scaling  # noqa: E402
 

@@ -1,4 +1,4 @@
-"""tools/scaling.py against synthetic sweeps with known exponents, prefactors and
+"""tools/analysis/scaling.py against synthetic sweeps with known exponents, prefactors and
 erosion threshold (no LAMMPS): the collapse search must find alpha, the fits must
 recover the master curves, with and without noise."""
 import math
@@ -9,7 +9,7 @@ import unittest
 import numpy as np
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(SRC, "tools"))
+sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
 import scaling  # noqa: E402
 
 # the study's signs (SPEC 7): g and b collapse on X = xi I (alpha = +1, beta = +1) with

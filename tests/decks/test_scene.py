@@ -18,7 +18,7 @@ import captest as ct
 SRC = os.environ.get("CAPILLARY_SOURCE",
                      os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 EX = os.path.join(SRC, "examples", "agglomerate-shear")
-sys.path.insert(0, os.path.join(SRC, "tools"))
+sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
 import agg_analysis as aa  # noqa: E402
 
 NAGG = 30

@@ -1,4 +1,4 @@
-"""tools/shear_rate.py on synthetic runs (no LAMMPS): a series.dat and a profile.dat written
+"""tools/analysis/shear_rate.py on synthetic runs (no LAMMPS): a series.dat and a profile.dat written
 as in.shear writes them, with a velocity profile of known slopes (piecewise linear in the
 height: steep near the walls, another slope over the central half, a third over the
 agglomerate's height), an agglomerate whose members are spread as a sphere's volume along
@@ -14,7 +14,7 @@ import unittest
 import numpy as np
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(SRC, "tools"))
+sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
 import agg_analysis  # noqa: E402
 import shear_rate  # noqa: E402
 

@@ -15,7 +15,7 @@ import captest as ct
 
 SRC = os.environ.get("CAPILLARY_SOURCE", os.path.join(os.path.dirname(__file__), "..", ".."))
 SCENE = os.path.join(SRC, "examples", "agglomerate-shear")
-SWEEP = os.path.join(SRC, "tools", "sweep.py")
+SWEEP = os.path.join(SRC, "tools", "analysis", "sweep.py")
 
 
 def lmp_cmd(nprocs, *args):
@@ -75,7 +75,7 @@ class Sweep(unittest.TestCase):
             self.assertEqual(r["name"], name)
             self.assertTrue(os.path.exists(os.path.join(d, name, "log.lammps")))
             # the I the deck drives (v/h); r["I"] is at the shear rate measured at the
-            # agglomerate's height, which the flow sets (tools/shear_rate.py)
+            # agglomerate's height, which the flow sets (tools/analysis/shear_rate.py)
             self.assertGreater(float(r["I_nominal"]), 0.05)
             self.assertGreater(float(r["strain"]), 0.25)
         return rows
@@ -97,23 +97,23 @@ class Sweep(unittest.TestCase):
 
     def test_points_file_for_schedulers(self):
         d = self.points("jobs", n_I=1, n_xi=1)
-        p = subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, "1"],
+        p = subprocess.run(["bash", os.path.join(SRC, "tools", "run", "run-point.sh"), d, "1"],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            env=self.tool_env())
         self.assertEqual(p.returncode, 0, p.stdout[-3000:])
         self.analyse(d, 1)
 
     def tool_env(self, **env):
-        """The environment of tools/run-point.sh and run-sweep.sh: the tested LAMMPS and plugin."""
+        """The environment of tools/run/run-point.sh and run-sweep.sh: the tested LAMMPS and plugin."""
         return dict(self.env, CAPILLARY_LMP=ct.LMP, CAPILLARY_PLUGIN=ct.PLUGIN, **env)
 
     def run_point(self, d, line=1, **env):
-        return subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"), d, str(line)],
+        return subprocess.run(["bash", os.path.join(SRC, "tools", "run", "run-point.sh"), d, str(line)],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                               env=self.tool_env(**env))
 
     def test_runner(self):
-        """tools/run-sweep.sh with 2 workers runs each point once, compresses its series and
+        """tools/run/run-sweep.sh with 2 workers runs each point once, compresses its series and
         writes its wall seconds to done; with COMMIT=1 each finished point is one commit of
         its own files only (a file staged beforehand stays staged, outside them); started
         again, it runs nothing."""
@@ -127,7 +127,7 @@ class Sweep(unittest.TestCase):
             f.write("staged, not a point's\n")
         git("add", "notes.txt")
         env = self.tool_env(COMMIT="1")
-        runner = ["bash", os.path.join(SRC, "tools", "run-sweep.sh"), d, "2"]
+        runner = ["bash", os.path.join(SRC, "tools", "run", "run-sweep.sh"), d, "2"]
         p = subprocess.run(runner, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
         self.assertEqual(p.returncode, 0, p.stdout[-3000:])
         self.assertIn("run-sweep: 0 of 2 points not finished", p.stdout, p.stdout[-3000:])
@@ -240,7 +240,7 @@ class Sweep(unittest.TestCase):
             f.write(text.replace(run, "\nshell touch ${out}/ready\nshell sleep 3" + run))
         d = self.points("edited", n_I=1)
         ready = os.path.join(d, "p1", "ready")
-        p = subprocess.Popen(["bash", os.path.join(tree, "tools", "run-point.sh"), d, "1"],
+        p = subprocess.Popen(["bash", os.path.join(tree, "tools", "run", "run-point.sh"), d, "1"],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                              env=self.tool_env())
         import time
@@ -311,7 +311,7 @@ class FitWindow(unittest.TestCase):
     linearly with strain, then saturates at 1 (eroded away within the run)."""
 
     def test_rate_before_saturation(self):
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import numpy as np
         import fixed_time
         strain = np.linspace(0.0, 40.0, 401)
@@ -347,7 +347,7 @@ class FixedTimeAnalysis(unittest.TestCase):
         import gzip
         import json
         import numpy as np
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import fixed_time
         src = os.path.join(SCENE, "sweeps", "fixed-time", "p11")
         if not os.path.isfile(os.path.join(src, "series.dat.gz")):
@@ -441,7 +441,7 @@ class ScatterModel(unittest.TestCase):
     part zero (the clipped fit), and one group its relative sd."""
 
     def test_recovers_floor_and_relative_part(self):
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import fixed_time
         means = (0.01, 0.2, 0.5)
         for a, r in ((0.01, 0.1), (0.0, 0.07), (0.02, 0.0)):
@@ -477,7 +477,7 @@ class RunTime(unittest.TestCase):
                 f.write("80.0% CPU use with 1 MPI tasks x 1 OpenMP threads\n")
 
     def test_timed_and_estimated(self):
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import fixed_time
         d = tempfile.mkdtemp(prefix="captest-cost-")
         self.addCleanup(shutil.rmtree, d)
@@ -508,7 +508,7 @@ class SizeEffect(unittest.TestCase):
     relative errors of both slopes."""
 
     def test_ratio_of_the_fits(self):
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import agg_analysis
         import size_effect
         base = os.path.join(SCENE, "sweeps", "fixed-time")
@@ -549,7 +549,7 @@ class Readings(unittest.TestCase):
     counts and M_g with D0 from its l and D columns."""
 
     def setUp(self):
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import agg_analysis
         self.aa = agg_analysis
         self.addCleanup(setattr, agg_analysis, "MB", agg_analysis.MB)
@@ -642,7 +642,7 @@ class RelativePaths(unittest.TestCase):
                            cwd=root, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         self.assertEqual(p.returncode, 0, p.stdout)
         d = os.path.join(root, "runs", "s1")
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import sweep
         pts = sweep.read_points(d)
         self.assertEqual(len(pts), 2)
@@ -661,7 +661,7 @@ class RelativePaths(unittest.TestCase):
             self.assertIn(f"variable out index ${{points}}/{name}\n", inc)
         # run-point.sh from another folder, the sweep given relative to it: a dry run
         for line, (name, _) in enumerate(pts, 1):
-            p = subprocess.run(["bash", os.path.join(SRC, "tools", "run-point.sh"),
+            p = subprocess.run(["bash", os.path.join(SRC, "tools", "run", "run-point.sh"),
                                 os.path.join("..", "runs", "s1"), str(line)],
                                cwd=os.path.join(root, "elsewhere"), stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT, text=True, env=dict(os.environ, DRYRUN="1"))
@@ -677,7 +677,7 @@ class RelativePaths(unittest.TestCase):
         """The committed points files name their beds relative to their folders (each bed's
         checksum file is there: the bed itself is not committed) and their outputs as the
         point's own folder."""
-        sys.path.insert(0, os.path.join(SRC, "tools"))
+        sys.path.insert(0, os.path.join(SRC, "tools", "analysis"))
         import sweep
         found = 0
         for sub in ("fixed-time", "size-effect", "collapse"):

@@ -298,7 +298,7 @@ class PinnedSourcePackage(ct.DeckTest):
         cache = tempfile.mkdtemp(prefix="capcache-")
         env = dict(os.environ, CAPILLARY_CACHE=cache, LAMMPS_VERSION="2026",
                    LAMMPS_DEBIAN_VERSION="20991231+dfsg-9")
-        p = subprocess.run(["bash", os.path.join(SOURCE, "tools", "setup-lammps.sh")], env=env,
+        p = subprocess.run(["bash", os.path.join(SOURCE, "tools", "lammps", "setup-lammps.sh")], env=env,
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
         self.assertNotEqual(p.returncode, 0, p.stdout)
         self.assertIn("lammps=20991231+dfsg-9", p.stdout)

@@ -1,5 +1,5 @@
 """The flow study's tables and figures (issue 22): the shear-rate ratios of every run of
-flow/run.sh, of the size-effect runs and of the fixed-time sweep, by tools/shear_rate.py.
+flow/run.sh, of the size-effect runs and of the fixed-time sweep, by tools/analysis/shear_rate.py.
 
   /usr/bin/python3 examples/agglomerate-shear/flow/analyse.py [--start 1]
 
@@ -17,7 +17,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.join(ROOT, "tools", "analysis"))
 import agg_analysis  # noqa: E402
 import shear_rate  # noqa: E402
 
@@ -216,7 +216,7 @@ def main(argv=None):
     os.makedirs(out, exist_ok=True)
     rows = collect(a.start)
     with open(os.path.join(out, "ratios.md"), "w") as f:
-        f.write("Shear rates measured from the velocity profiles (tools/shear_rate.py), as ratios "
+        f.write("Shear rates measured from the velocity profiles (tools/analysis/shear_rate.py), as ratios "
                 "to v/h; ± the standard error over the profile windows (sd / sqrt(n)). 'from': the "
                 "strain the windows start at. Written by flow/analyse.py.\n\n")
         for g, title in (("flow", "## The candidates (flow/run.sh)"),

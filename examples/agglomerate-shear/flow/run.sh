@@ -11,7 +11,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 # shellcheck disable=SC1090
 . "$LAMMPS_ENV"
 export OMP_NUM_THREADS=1

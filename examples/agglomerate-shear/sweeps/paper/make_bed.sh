@@ -8,14 +8,14 @@
 #  - the bytes: the MD5 of agg.restart against agg.restart.md5. The restart also holds the
 #    plugin's own settings, so a plugin whose restart format changed writes other bytes for
 #    the same bed (agg.restart.md5 names the commit of each MD5 it lists).
-# Same thermo rows need the same LAMMPS (4 Jul 2026, the default build of tools/build.sh);
+# Same thermo rows need the same LAMMPS (4 Jul 2026, the default build of tools/lammps/build.sh);
 # a different LAMMPS gives a bed of the same recipe, not the same numbers (exit 2).
 # The new logs and screens go to OUT/rerun/ (the committed logs stay as they are).
 #   bash examples/agglomerate-shear/sweeps/paper/make_bed.sh      (about 3 min on a free core)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../../../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 # shellcheck disable=SC1090
 . "$LAMMPS_ENV"
 export OMP_NUM_THREADS=1

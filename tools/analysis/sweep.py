@@ -4,16 +4,16 @@ analysis of their outputs (SPEC sections 5-7).
   sweep.py points DIR [--I 0.001,0.006,...] [--xi 1,2,4,8] [--max-steps N] [--strain S]
                      [--time T] [--perturb 0,1,2] [--append] [--extra "-var kn 1e5 ..."]
       writes DIR/points.txt (one line per run: name and its deck variables, for job
-      schedulers: tools/run-point.sh DIR LINE), and the same points as LAMMPS include
+      schedulers: tools/run/run-point.sh DIR LINE), and the same points as LAMMPS include
       files DIR/count.in and DIR/p<NN>.in for the partition deck in.sweep.  Paths (the
       prepared bed, each point's output folder) are written relative to DIR.
   sweep.py refit RESDIR
       the scaling fits and figures again from RESDIR/results.csv (after a change of
       the fits, when the runs themselves are no longer at hand).
   sweep.py analyse DIR [--results RESDIR] [--mb initial|every|net] [--mg D|D0]
-      reads every point's series.dat (tools/agg_analysis.py), computes I, xi and the
+      reads every point's series.dat (tools/analysis/agg_analysis.py), computes I, xi and the
       normalised rates K t_i with their errors, flags runs that dispersed at once, runs
-      the scaling analysis (tools/scaling.py) and writes RESDIR/results.csv,
+      the scaling analysis (tools/analysis/scaling.py) and writes RESDIR/results.csv,
       results.md, fits.json, rates.png, collapse.png, phase_diagram.png.  The fits use
       the reading of M_b and M_g given by --mb and --mg (doc/fix_agglomerate.rst); the
       table also has K t_i of every reading.
@@ -53,7 +53,7 @@ def steps_per_strain(I, dt=None):
 
 
 # deck variables that hold paths: in points.txt and p<NN>.in relative to the sweep's
-# folder (tools/run-point.sh and in.sweep resolve them there), so that a clone elsewhere
+# folder (tools/run/run-point.sh and in.sweep resolve them there), so that a clone elsewhere
 # reruns the sweep
 PATH_VARS = ("bed", "out")
 
@@ -123,7 +123,7 @@ def make_points(d, Is, xis, strain, max_steps, bed, extra="", dt=None, duration=
                      "append to a sweep written by this version")
         named.append((new, rest))
     with open(os.path.join(d, "points.txt"), "w") as f:
-        f.write("# name  deck variables (tools/run-point.sh DIR LINE runs line LINE, 1-based,"
+        f.write("# name  deck variables (tools/run/run-point.sh DIR LINE runs line LINE, 1-based,"
                 " comments not counted)\n")
         for name, rest in named:
             f.write(f"{name} {rest}\n")
@@ -185,7 +185,7 @@ def reading_columns(r):
             row[f"K{m}_{x}_ti"] = float(f.slope) if f else float("nan")
             row[f"K{m}_{x}_ti_err"] = float(f.slope_err) if f else float("nan")
     row["Mb_reading"], row["Mg_reading"] = r["mb_reading"], r["mg_reading"]
-    # the shear rate the row's I and K t_i use (tools/shear_rate.py) and the nominal v/h
+    # the shear rate the row's I and K t_i use (tools/analysis/shear_rate.py) and the nominal v/h
     # values beside them
     row["gdot_reading"] = r.get("gdot_reading", "nominal")
     row["gdot_ratio"], row["gdot_ratio_err"] = r.get("gdot_ratio", 1.0), r.get("gdot_ratio_err", 0.0)

@@ -1,6 +1,6 @@
 """Analysis of one agglomerate-shear run (examples/agglomerate-shear/in.shear output).
 
-Reusable pieces for a sweep analysis (import tools/agg_analysis.py):
+Reusable pieces for a sweep analysis (import tools/analysis/agg_analysis.py):
   read_series(path)          -> dict column -> numpy array (fix ave/time file, 'v_' dropped),
                                 with the readings of M_b and M_g (below) as columns
   read_profiles(path)        -> list of (step, table) from fix ave/chunk (table: z, n, vx)
@@ -13,7 +13,7 @@ Reusable pieces for a sweep analysis (import tools/agg_analysis.py):
 Conventions (see examples/agglomerate-shear/README.md):
   strain = v t / h (nominal), h the measured gap between the crests of the rough walls; the
   shear rate gdot of I and t_i = 1 / gdot is the one measured at the agglomerate's height
-  (tools/shear_rate.py; --gdot nominal: v / h, which is always kept beside it as
+  (tools/analysis/shear_rate.py; --gdot nominal: v / h, which is always kept beside it as
   gdot_nominal, I_nominal, K_*_ti_nominal); K = slope of a least-squares line through M(t) over the
   steady part; its error is the standard error of the slope (residual scatter, samples
   treated as independent: a lower bound when M moves in steps, as M_e does).
@@ -29,7 +29,7 @@ which every fit and figure uses; K_b and K_g of the other readings are fitted be
        Mg_D0       ln(l / D0), D0 the mean diameter at the first analysis (from the l and
                    D columns, 6 digits, in older series)
 
-Command line:  /usr/bin/python3 tools/agg_analysis.py OUTDIR [--steady 1.0] [--no-plots]
+Command line:  /usr/bin/python3 tools/analysis/agg_analysis.py OUTDIR [--steady 1.0] [--no-plots]
                    [--mb initial|every|net] [--mg D|D0] [--gdot agg|central|whole|nominal]
 writes OUTDIR/summary.txt, OUTDIR/profile.png, OUTDIR/measures.png.
 """
@@ -48,7 +48,7 @@ MG_READINGS = ("D", "D0")
 # the readings read_series puts in "Mb" and "Mg" (the command-line tools set them)
 MB = "initial"
 MG = "D"
-# the shear rate of I and t_i: measured at the agglomerate's height (tools/shear_rate.py,
+# the shear rate of I and t_i: measured at the agglomerate's height (tools/analysis/shear_rate.py,
 # GDOT_READINGS; the nominal v/h is kept beside it as I_nominal, K_*_ti_nominal)
 GDOT = "agg"
 

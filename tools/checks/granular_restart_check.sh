@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Does LAMMPS's own pair granular restart continue a run?  (Why CAPILLARY replays its
 # pair_coeff commands on read_restart: doc/versions.md.)  For LAMMPS_VERSION=2026|2025|2021
-# (set up by tools/setup-lammps.sh): a dry cloud of 100 spheres, 300 steps, write_restart,
+# (set up by tools/lammps/setup-lammps.sh): a dry cloud of 100 spheres, 300 steps, write_restart,
 # then 300 more steps once in the same run and once after read_restart.  Prints the
 # cut-offs LAMMPS reports after the restart and the largest force difference at the end,
 # relative to the largest force, with and without tangential history.  No plugin needed.
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 # shellcheck disable=SC1090
 . "$LAMMPS_ENV"
 tmp=$(mktemp -d)

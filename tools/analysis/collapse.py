@@ -2,7 +2,7 @@
 whose I differ by 4x or more.  If alpha = 1 (SPEC 7: K_g t_i and K_b t_i are functions of
 xi*I only), both runs of a pair give the same K t_i within their scatter.
 
-For each finished point of DIR/points.txt (tools/run-sweep.sh), the rates of
+For each finished point of DIR/points.txt (tools/run/run-sweep.sh), the rates of
 agg_analysis.analyse (steady from strain 1, M_b and M_g in the readings chosen, I and t_i
 at the shear rate measured at the agglomerate's height unless --gdot says otherwise)
 beside the study's fitted laws at that point (the numbers quoted in issue 22):
@@ -36,7 +36,7 @@ end): K t_i of the twin over the mean of the references, what re-formation and s
 --twins-from DIR2 adds the runs of another sweep as twins (never as references): the
 reduced fixed-time sweep ran with formation on contact at three of the reduced points.
 
-    /usr/bin/python3 tools/collapse.py DIR [--gdot agg|central|whole|nominal] [--scatter FITS]
+    /usr/bin/python3 tools/analysis/collapse.py DIR [--gdot agg|central|whole|nominal] [--scatter FITS]
         [--twins-from DIR2]
 writes DIR/results/collapse.md, collapse.json, curves.png (M against strain, the study's
 figures 3 and 4), pairs.png and twins.png (each twin beside its references).  collapse.md also holds the size factor (each paper-size
@@ -454,11 +454,11 @@ def analyse_dir(d, scatter_model=None, start=1.0, window="half"):
 
 def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model, tw=()):
     L = ["# The collapse test on ξ·I (issue 22)", "",
-         f"Written by `tools/collapse.py`. Rates are slopes from strain {rows[0]['start'] if rows else 1:.3g} "
+         f"Written by `tools/analysis/collapse.py`. Rates are slopes from strain {rows[0]['start'] if rows else 1:.3g} "
          f"to each run's end or, where it is given in the column 'fit to', to the last sample before "
          f"half the members were eroded; M_b read as '{rows[0]['Mb_reading'] if rows else '?'}', "
          f"M_g with '{rows[0]['Mg_reading'] if rows else '?'}'; I and t_i at the shear rate "
-         f"'{gdot}' (tools/shear_rate.py), the nominal v/h values in brackets. "
+         f"'{gdot}' (tools/analysis/shear_rate.py), the nominal v/h values in brackets. "
          "The study's law is evaluated at each run's own I and ξ. A run given `-var stop_eroded F` "
          "ended at the first analysis where M_e ≥ F ('M_e end' gives the strain); its samples up "
          "to there are the full run's.", ""]

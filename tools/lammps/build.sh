@@ -2,10 +2,10 @@
 # Set up the selected LAMMPS (cached; LAMMPS_VERSION=2026|2025|2021) and build the plugin
 # against it in build/ (build-<version>/ for versions other than the default).
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
-bash "$here/tools/setup-lammps.sh"
+. "$here/tools/lammps/lammps-env.sh"
+bash "$here/tools/lammps/setup-lammps.sh"
 # shellcheck disable=SC1090
 . "$LAMMPS_ENV"
 echo "[build] plugin against $LAMMPS_SOURCE_DIR ($LAMMPS_VERSION_STRING) in $PLUGIN_BUILD"

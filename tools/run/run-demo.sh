@@ -7,9 +7,9 @@
 #   EXTRA="-var gamma_s 0.1 -var I_target 0.05" (any deck variable),
 #   OUT=out (results directory, relative to examples/agglomerate-shear)
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 SIZE=${SIZE:-reduced}
 EXTRA=${EXTRA:-}
 OUT=${OUT:-out}
@@ -17,7 +17,7 @@ ncores=$(nproc)
 NP=${NP:-$(( ncores >= 2 ? 2 : 1 ))}
 export OMP_NUM_THREADS=1
 echo "== [1/7] LAMMPS and the plugin"
-bash "$here/tools/build.sh"
+bash "$here/tools/lammps/build.sh"
 # shellcheck disable=SC1091
 . "$LAMMPS_ENV"
 run_lmp() {  # run_lmp NP deck logfile
@@ -59,7 +59,7 @@ stage 4 "rough walls, bed consolidated under sigma_p" in.walls
 stage 5 "probe grown to N_agg particles, made wet" in.probe
 stage 6 "shear: top wall at v under sigma_p" in.shear
 echo "== [7/7] analysis"
-/usr/bin/python3 "$here/tools/agg_analysis.py" "$OUT" | sed 's/^/   /'
+/usr/bin/python3 "$here/tools/analysis/agg_analysis.py" "$OUT" | sed 's/^/   /'
 echo "results in $here/examples/agglomerate-shear/$OUT/:"
 echo "   series.dat (time series), profile.dat + profile.png (v_x(z)), measures.png (M vs strain),"
 echo "   start.png end.png (snapshots), scene.dump (OVITO), summary.txt, timings.txt, log.*"

@@ -2,7 +2,7 @@
 # Fetch and build one of the supported LAMMPS versions from Debian's source packages,
 # once, and cache it outside the clone.
 #
-#   LAMMPS_VERSION=2026 (default) | 2025 | 2021   bash tools/setup-lammps.sh
+#   LAMMPS_VERSION=2026 (default) | 2025 | 2021   bash tools/lammps/setup-lammps.sh
 #
 #   version  Debian suite        source package (pinned)          LAMMPS
 #   2026     unstable (sid)      lammps=20260704+dfsg-2           4 Jul 2026

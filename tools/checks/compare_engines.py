@@ -4,7 +4,7 @@ per-atom liquid.  For a change of the bridge engine that must not change the phy
 summation may change), and the bridge histories (bridges, formed, ruptured at every step, the
 liquid of every atom at the end) are identical.
 
-  /usr/bin/python3 tools/compare_engines.py OLD.so NEW.so [--lmp LMP] [--steps N]
+  /usr/bin/python3 tools/checks/compare_engines.py OLD.so NEW.so [--lmp LMP] [--steps N]
 
 The decks are those of the deck tests (tests/decks/test_cloud.py): the wet cloud with
 lubrication, on 1 and 2 ranks and with newton off, the Willett and Rabinovich laws, and
@@ -15,7 +15,7 @@ import os
 import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(here, "..", "tests", "decks"))
+sys.path.insert(0, os.path.join(here, "..", "..", "tests", "decks"))
 import captest as ct  # noqa: E402
 import test_cloud as tcl  # noqa: E402
 
@@ -51,7 +51,7 @@ def decks(steps):
 
 
 def allwet(steps):
-    deck = open(os.path.join(here, "..", "bench", "in.dry")).read()
+    deck = open(os.path.join(here, "..", "..", "bench", "in.dry")).read()
     return deck.replace("run ${steps}", "set type 1 d_liquid 1e-10\n" + cloud_body(int(steps), 20))
 
 

@@ -5,17 +5,17 @@
 # runs unchanged otherwise, on 1 and 2 ranks; the script prints, per run, the bridges at
 # the end of the pour run and at the next set-up, and the total liquid against what was
 # added.  The decks are read from a LAMMPS source tree (the upstream tarball's examples/,
-# which tools/setup-lammps.sh does not unpack):
-#   LAMMPS_EXAMPLES=/path/to/lammps/examples bash tools/wet-lammps-examples.sh
+# which tools/lammps/setup-lammps.sh does not unpack):
+#   LAMMPS_EXAMPLES=/path/to/lammps/examples bash tools/run/wet-lammps-examples.sh
 # e.g. from the tarball apt-get source fetched:
 #   tar xzf lammps_20260704+dfsg.orig.tar.gz examples/pour examples/granular
 # Decks: examples/pour/in.pour (3 000 spheres, lj), examples/pour/in.pour.2d (2D, 1 000),
 # examples/granular/in.pour.drum (two pours, fix balance shift, wall/gran/region, a JKR
 # type, delete_atoms with ID compression straight after the pour; 4 Feb 2025 and later).
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 # shellcheck disable=SC1090
 . "$LAMMPS_ENV"
 ex=${LAMMPS_EXAMPLES:?set LAMMPS_EXAMPLES to a LAMMPS examples/ folder}

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Run one point of a sweep as an independent job: line LINE (1-based, comments not
-# counted) of DIR/points.txt, written by tools/sweep.py points DIR.  For a job
-# scheduler, e.g. SLURM: sbatch --array=1-16 --wrap "bash tools/run-point.sh DIR \$SLURM_ARRAY_TASK_ID"
+# counted) of DIR/points.txt, written by tools/analysis/sweep.py points DIR.  For a job
+# scheduler, e.g. SLURM: sbatch --array=1-16 --wrap "bash tools/run/run-point.sh DIR \$SLURM_ARRAY_TASK_ID"
 #   NP=ranks (default 1); the prepared agglomerate named in the points (-var bed) must exist.
 #   CHECKPOINT=N: a restart every N steps (in.shear's -var checkpoint), so that a point
 #     that was stopped (killed, out of time) continues from its newest complete
@@ -12,10 +12,10 @@
 # sweep.py writes them: they are resolved there, whatever the current directory.
 # Exit status: 0 finished, 3 stopped and resumable, 1 failed.
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 dir=$1; line=$2; NP=${NP:-1}
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 # shellcheck disable=SC1090
 if [ -f "$LAMMPS_ENV" ]; then . "$LAMMPS_ENV"; fi
 LMP=${CAPILLARY_LMP:-${LMP:-lmp}}
@@ -95,7 +95,7 @@ if grep -q '^STAGE shear stopped' "$log"; then
 fi
 grep -q '^STAGE shear done' "$log" || { tail -20 "$screen"; exit 1; }
 if [ "$resume" = 1 ]; then
-  python3 "$here/tools/join_parts.py" "$out"
+  python3 "$here/tools/analysis/join_parts.py" "$out"
 fi
 rm -rf "$out"/checkpoint.[abc].restart "$out/resume.restart" "$out/.check.in" "$out/.deck"
 echo "run-point: $name done ($out)"

@@ -5,17 +5,17 @@
 #   2. copy src/PAIR_CAPILLARY/*.cpp *.h except the plugin entry point into its src/
 #      (LAMMPS's CMake globs src/*.cpp and registers every *Style() in src/*.h);
 #   3. configure with PKG_GRANULAR=on and build.
-# Usage: tools/build-compiled-in.sh [LAMMPS_TREE]
-#   (default: the tree of LAMMPS_VERSION=2026|2025|2021, fetched by tools/setup-lammps.sh)
+# Usage: tools/lammps/build-compiled-in.sh [LAMMPS_TREE]
+#   (default: the tree of LAMMPS_VERSION=2026|2025|2021, fetched by tools/lammps/setup-lammps.sh)
 # Prints the path of the lmp binary on its last line.
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 JOBS=${JOBS:-$(nproc)}
 tree=${1:-}
 if [ -z "$tree" ]; then
-  bash "$here/tools/setup-lammps.sh" >&2
+  bash "$here/tools/lammps/setup-lammps.sh" >&2
   # shellcheck disable=SC1091
   . "$LAMMPS_ENV"
   tree=$LAMMPS_SOURCE_DIR

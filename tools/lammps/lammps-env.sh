@@ -2,12 +2,12 @@
 # and where the plugin is built for it.
 #   LAMMPS_VERSION=2026 (default) | 2025 | 2021
 #   CAPILLARY_CACHE (default ~/.cache/capillary)
-# Sets CACHE, LAMMPS_VERSION, LAMMPS_ENV (the env file tools/setup-lammps.sh writes) and
+# Sets CACHE, LAMMPS_VERSION, LAMMPS_ENV (the env file tools/lammps/setup-lammps.sh writes) and
 # PLUGIN_BUILD (build/ for the default version, build-<version>/ for the others).
 CACHE=${CAPILLARY_CACHE:-${HOME:-/root}/.cache/capillary}
 LAMMPS_VERSION=${LAMMPS_VERSION:-2026}
 export LAMMPS_VERSION
 LAMMPS_ENV="$CACHE/lammps-$LAMMPS_VERSION.env"
-_top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+_top=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [ "$LAMMPS_VERSION" = 2026 ]; then PLUGIN_BUILD="$_top/build"; else PLUGIN_BUILD="$_top/build-$LAMMPS_VERSION"; fi
 unset _top

@@ -3,7 +3,7 @@
 radius ...) and bridges from a 'dump local' of compute capillary/bridges, each bridge a
 segment coloured by its capillary force.
 
-    tools/plot_bridges.py ATOMS.dump BRIDGES.dump OUT.png
+    tools/analysis/plot_bridges.py ATOMS.dump BRIDGES.dump OUT.png
 """
 import sys
 

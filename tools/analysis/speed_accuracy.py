@@ -3,12 +3,12 @@
 Runs the shear stage from one prepared agglomerate with one numerical choice changed
 at a time (time step, softened contact stiffness, neighbour skin and check interval,
 capillary law, lubrication), measures each run's loop time and its rates K_g, K_b, K_e
-(tools/agg_analysis.py), and compares them with the reference: the stiffest,
+(tools/analysis/agg_analysis.py), and compares them with the reference: the stiffest,
 smallest-step run.  The same configuration as the study's default run on a different
 number of ranks (so only round-off differs) measures the noise floor: the chaotic
 spread of the rates that no numerical choice can beat.
 
-  /usr/bin/python3 tools/speed_accuracy.py [--bed bench/out/agg.restart] [--strain 3]
+  /usr/bin/python3 tools/analysis/speed_accuracy.py [--bed bench/out/agg.restart] [--strain 3]
         [--np 2] [--out bench/out/speed-accuracy] [--only name,name]
 
 Writes OUT/results.json, OUT/table.md and OUT/pareto.png.
@@ -24,7 +24,7 @@ import sys
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
+ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import agg_analysis  # noqa: E402
 

@@ -32,7 +32,7 @@ r_agg v/h: I_meas = r_agg I, t_i,meas = 1 / (r_agg v/h), K t_i,meas = K t_i / r_
                                           nominal values beside them (the tools' --gdot)
 
 Command line:
-  /usr/bin/python3 tools/shear_rate.py RUNDIR [RUNDIR ...] [--start 1] [--end E]
+  /usr/bin/python3 tools/analysis/shear_rate.py RUNDIR [RUNDIR ...] [--start 1] [--end E]
       [--json FILE] [--plot FILE.png] [--labels a,b,...]
 prints one row per run and optionally writes the numbers and a plot of the mean profiles.
 """
@@ -292,7 +292,7 @@ def add_gdot_option(ap):
     ap.add_argument("--gdot", choices=GDOT_READINGS, default="agg",
                     help="shear rate for I and t_i: measured at the agglomerate's height (agg, "
                          "default), over the central half or the whole flow, or v/h (nominal); "
-                         "tools/shear_rate.py")
+                         "tools/analysis/shear_rate.py")
 
 
 def window_se(vals):

@@ -2,11 +2,11 @@
 # Run N seeded random mutations of valid decks (tests/decks/test_fuzz.py) against the
 # plugin built for LAMMPS_VERSION (default 2026): each must end in a clean ERROR or a
 # finite run.  Prints the counts of each outcome.
-#   bash tools/fuzz.sh [N=2000] [SEED=20261213]
+#   bash tools/checks/fuzz.sh [N=2000] [SEED=20261213]
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 # shellcheck disable=SC1091
-. "$here/tools/lammps-env.sh"
+. "$here/tools/lammps/lammps-env.sh"
 # shellcheck disable=SC1090
 . "$LAMMPS_ENV"
 cd "$here/tests/decks"

@@ -3,14 +3,14 @@ the moving bed that straddles the periodic boundary (1 and 4 ranks, 20 analyses)
 rotated ellipsoid cut in eight by the box corner.  Prints, per deck, whether every counter
 is identical and the largest relative difference of l, D and M_g.
 
-    /usr/bin/python3 tools/compare_agglomerate.py OLD.so NEW.so --lmp LMP
+    /usr/bin/python3 tools/checks/compare_agglomerate.py OLD.so NEW.so --lmp LMP
 
 (used for issue 13: the distributed analysis against the gather before it)."""
 import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "tests", "decks"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "decks"))
 if "--lmp" in sys.argv:
     k = sys.argv.index("--lmp")
     os.environ["CAPILLARY_LMP"] = sys.argv[k + 1]
