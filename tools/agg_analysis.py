@@ -5,7 +5,9 @@ Reusable pieces for a sweep analysis (import tools/agg_analysis.py):
                                 with the readings of M_b and M_g (below) as columns
   read_profiles(path)        -> list of (step, table) from fix ave/chunk (table: z, n, vx)
   linfit(x, y)               -> Fit(slope, intercept, slope_err, intercept_err, r2, n)
-  steady(series, start)      -> boolean mask of the steady part (strain >= start)
+  trend_fit(t, y)            -> the same, for samples in time order with correlated
+                                residuals: errors corrected for their lag-1 correlation
+  steady(series, start, end) -> boolean mask of the fit window, by time (window_rows)
   rates(series, start)       -> dict K_g, K_b, K_e (1/s) and normalised K t_i, each a Fit
   mean_profile(...)          -> time-averaged v_x(z) over the steady part, with its linear fit
   analyse(outdir, start)     -> dict of everything above; summary_text(result) formats it
@@ -15,8 +17,11 @@ Conventions (see examples/agglomerate-shear/README.md):
   shear rate gdot of I and t_i = 1 / gdot is the one measured at the agglomerate's height
   (tools/shear_rate.py; --gdot nominal: v / h, which is always kept beside it as
   gdot_nominal, I_nominal, K_*_ti_nominal); K = slope of a least-squares line through M(t) over the
-  steady part; its error is the standard error of the slope (residual scatter, samples
-  treated as independent: a lower bound when M moves in steps, as M_e does).
+  steady part; its error is the standard error of the slope corrected for the correlation
+  of successive samples (trend_fit: an AR(1) effective sample size; the error of
+  independent samples is kept beside it as slope_err_iid).  The window runs in time: from
+  the first sample whose strain reaches `start` to the first that reaches `end`
+  (window_rows; strain = v t / h falls for a while when h jumps).
 
 Readings (doc/fix_agglomerate.rst; "Mb" and "Mg" of a series read here are the chosen ones,
 which every fit and figure uses; K_b and K_g of the other readings are fitted beside them):
@@ -41,7 +46,11 @@ from collections import namedtuple
 
 import numpy as np
 
-Fit = namedtuple("Fit", "slope intercept slope_err intercept_err r2 n")
+# phi: the lag-1 correlation of the residuals used for the errors (after its bias
+# correction), n_eff the effective number of samples, slope_err_iid the error of
+# independent samples; nan for fits that do not correct (linfit)
+Fit = namedtuple("Fit", "slope intercept slope_err intercept_err r2 n phi n_eff slope_err_iid",
+                 defaults=(float("nan"), float("nan"), float("nan")))
 
 MB_READINGS = ("initial", "every", "net")
 MG_READINGS = ("D", "D0")
@@ -147,11 +156,59 @@ def linfit(x, y):
     return Fit(b, a, math.sqrt(s2 / sxx), math.sqrt(s2 * (1 / n + xm ** 2 / sxx)), r2, n)
 
 
-def steady(series, start=1.0, end=None):
-    m = series["strain_now"] >= start
+def trend_fit(t, y):
+    """linfit of samples in time order whose residuals are correlated (a rate fitted to
+    M(t): M changes by steps and wanders, so neighbouring samples are not independent).
+    The residuals are taken as an AR(1) process: phi, their lag-1 correlation, corrected
+    for its first-order bias after a line is removed, -(2 + 4 phi) / n, clipped to
+    [0, 1); n_eff = n (1 - phi) / (1 + phi), at least 3; both errors are the independent
+    samples' ones times sqrt(n / n_eff), i.e. sqrt((1 + phi) / (1 - phi)), and the
+    residual variance is divided by n - 2 n / n_eff instead of n - 2 (the line takes two
+    of the n_eff independent samples).  tests/decks/test_agg_errors.py checks the 1-sigma coverage on
+    synthetic AR(1) series."""
+    f = linfit(t, y)
+    n = f.n
+    if n < 4 or not math.isfinite(f.slope):
+        return f
+    t = np.asarray(t, float)
+    res = np.asarray(y, float) - (f.intercept + f.slope * t)
+    ss = float(res @ res)
+    phi = float(res[1:] @ res[:-1]) / ss if ss > 0 else 0.0
+    phi = min(max(phi + (2.0 + 4.0 * max(phi, 0.0)) / n, 0.0), 1.0 - 1e-12)
+    n_eff = max(n * (1.0 - phi) / (1.0 + phi), 3.0)
+    # the residuals' scatter misses the part of the noise the line absorbed: two of the
+    # n_eff independent samples, not two of n
+    k = math.sqrt(n / n_eff * (n - 2.0) / (n - 2.0 * n / n_eff))
+    return f._replace(slope_err=f.slope_err * k, intercept_err=f.intercept_err * k,
+                      phi=phi, n_eff=n_eff, slope_err_iid=f.slope_err)
+
+
+def window_rows(series, start=1.0, end=None):
+    """(first, last) row index of the fit window, in time: from the first sample whose
+    strain reaches `start` to the last one before the strain first passes `end` (the one
+    that reaches it exactly included); (0, -1) when the strain never reaches `start`.
+    The strain v t / h is not monotone in time when h jumps (it fell from 3.456 to 3.379
+    in rk6a2 as it eroded): a window by the value of the strain took samples after its
+    end."""
+    s = series["strain_now"]
+    i0 = np.nonzero(s >= start)[0]
+    if len(i0) == 0:
+        return 0, -1
+    i0 = int(i0[0])
+    i1 = len(s) - 1
     if end is not None:
-        m &= series["strain_now"] <= end
-    return m
+        over = np.nonzero(s[i0:] >= end)[0]
+        if len(over):
+            k = i0 + int(over[0])
+            i1 = k if s[k] <= end else k - 1
+    return i0, i1
+
+
+def steady(series, start=1.0, end=None):
+    """Boolean mask of the rows of the fit window (window_rows)."""
+    i0, i1 = window_rows(series, start, end)
+    idx = np.arange(len(series["strain_now"]))
+    return (idx >= i0) & (idx <= i1)
 
 
 def time_of(series, dt=None):
@@ -174,23 +231,26 @@ def rates(series, start=1.0, dt=None, end=None):
     for key, col in cols:
         if col not in series:
             continue
-        f = linfit(t, series[col][m])
+        f = trend_fit(t, series[col][m])
         out[key] = f
         # normalised rate K t_i = K / gdot (= slope against strain)
-        out[key + "_ti"] = Fit(f.slope / gdot, f.intercept, f.slope_err / gdot,
-                               f.intercept_err, f.r2, f.n)
+        out[key + "_ti"] = f._replace(slope=f.slope / gdot, slope_err=f.slope_err / gdot,
+                                      slope_err_iid=f.slope_err_iid / gdot)
     out["mb_reading"], out["mg_reading"] = mb_used(series), mg_used(series)
     return out
 
 
 def mean_profile(profiles, series, start=1.0, margin=1.0):
-    """Count-weighted mean v_x(z) of the profiles whose window ends in the steady part,
-    heights measured from the bottom wall's crest and normalised by h; the linear fit
-    uses the bins at least `margin` <d> away from both crests."""
+    """Count-weighted mean v_x(z) of the profiles whose window lies in the steady part
+    (it starts at or after the first sample of strain >= start; the last window if none
+    does), heights measured from the bottom wall's crest and normalised by h; the linear
+    fit uses the bins at least `margin` <d> away from both crests."""
     steps = series["TimeStep"]
     strain = series["strain_now"]
-    s0 = float(np.interp(start, strain, steps)) if strain[-1] >= start else steps[-1]
-    sel = [rows for step, rows in profiles if step > s0]
+    i0, i1 = window_rows(series, start)
+    s0 = steps[i0] if i1 >= i0 else steps[-1]
+    prev = [0] + [step for step, _ in profiles[:-1]]
+    sel = [rows for p, (step, rows) in zip(prev, profiles) if p >= s0]
     if not sel:
         sel = [profiles[-1][1]]
     z = sel[0][:, 0]
@@ -221,8 +281,8 @@ def analyse(outdir, start=1.0, dt=None, end=None, series=None):
     res = {"series": s, "start": start, "steady_rows": int(m.sum()),
            "strain_end": float(s["strain_now"][-1])}
     if m.sum() < 3:
-        m = s["strain_now"] >= 0.5 * s["strain_now"][-1]
         res["start"] = float(0.5 * s["strain_now"][-1])
+        m = steady(s, res["start"])
         res["note"] = f"fewer than 3 rows after strain {start}: steady part taken from strain {res['start']:.2f}"
     for k in ("I", "xi", "h", "davg", "gdot", "Pavg", "tauavg", "vtop", "Fn", "Ft", "ncl"):
         res[k] = float(np.mean(s[k][m]))
@@ -268,7 +328,8 @@ def summary_text(r):
         gn = r.get(k + "_ti_nominal", g)
         L.append(f"{k} = {f.slope:.5g} +- {f.slope_err:.2g} 1/s   {k} t_i = {g.slope:.5g} +- "
                  f"{g.slope_err:.2g} (nominal t_i = h/v: {gn.slope:.5g})   ({name}, fit R^2 = "
-                 f"{f.r2:.3f}, n = {f.n})")
+                 f"{f.r2:.3f}, n = {f.n}, residuals' lag-1 correlation {f.phi:.2f}, n_eff = "
+                 f"{f.n_eff:.1f}; as independent samples +- {g.slope_err_iid:.2g})")
     L.append(readings_text(r))
     return "\n".join(L) + "\n"
 

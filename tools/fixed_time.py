@@ -54,13 +54,21 @@ MIN_SAMPLES = 10    # a window shorter than this falls back to the whole run
 
 
 def half_eroded(series, start=0.0):
-    """Strain of the last sample before M_e first exceeds 0.5, None if it never does (or
-    if that leaves fewer than MIN_SAMPLES samples)."""
+    """Strain reached at the last sample before half the members are eroded (M_e >= 0.5:
+    the sample at exactly 0.5 is half eroded), counting in time from the first sample of
+    strain >= start; None if it never happens (or if that leaves fewer than MIN_SAMPLES
+    samples).  The strain is the largest reached so far: v t / h falls when h jumps, and
+    agg_analysis.window_rows ends the window where the strain first reaches it."""
     s, me = series["strain_now"], series["Me"]
-    over = np.nonzero((me > 0.5) & (s >= start))[0]
-    if len(over) == 0 or over[0] < MIN_SAMPLES:
+    i0, i1 = agg_analysis.window_rows(series, start)
+    if i1 < i0:
         return None
-    return float(s[over[0] - 1])
+    over = np.nonzero(me[i0:] >= 0.5)[0]
+    if len(over) == 0 or i0 + over[0] < MIN_SAMPLES:
+        return None
+    return float(np.max(s[:i0 + over[0]]))
+
+
 MODES = ("g", "b", "e")
 
 

@@ -18,8 +18,11 @@ ways, each as a ratio r to the nominal rate v/h (r = 1 for uniform shear without
   agg_dry      as agg, from the dry particles only (needs the member columns)
 
 zeta = (z - z_crest,bottom) / h, h the measured gap between the crests.  The ratios come
-from the count-weighted mean profile over the steady windows (those ending after strain
-`start`); their errors are the standard errors of the same slopes taken window by window
+from the count-weighted mean profile over the profile windows that lie inside the fit
+window (strain `start` to `end`, in time: agg_analysis.window_rows); where no window lies
+inside (a run that ended early has one window from strain 0), over those that overlap it,
+and the result says so (windows_inside, windows_span); their errors are the standard
+errors of the same slopes taken window by window
 (sd / sqrt(n_eff), n_eff the number of windows corrected for their lag-1 autocorrelation).  The shear rate measured at the agglomerate's height is
 r_agg v/h: I_meas = r_agg I, t_i,meas = 1 / (r_agg v/h), K t_i,meas = K t_i / r_agg.
 
@@ -186,11 +189,22 @@ def measured(outdir, start=1.0, end=None):
     if not os.path.isfile(os.path.join(outdir, "profile.dat")):
         return None
     s, wins = profile_windows(outdir)
-    strain, steps = s["strain_now"], s["TimeStep"]
-    s0 = float(np.interp(start, strain, steps)) if strain[-1] >= start else float(steps[len(steps) // 2])
-    s1 = float(np.interp(end, strain, steps)) if end is not None and strain[-1] > end else float(steps[-1]) + 1
+    steps = s["TimeStep"]
+    # the fit window in steps, in time order (agg_analysis.window_rows)
+    i0, i1 = agg_analysis.window_rows(s, start, end)
+    if i1 < i0:
+        i0, i1 = len(steps) // 2, len(steps) - 1
+    s0, s1 = float(steps[i0]), float(steps[i1])
+    if end is None:
+        s1 = max(s1, float(wins[-1][0]))
     prev = [0] + [w[0] for w in wins[:-1]]
-    sel = [(p, st, tab) for p, (st, tab) in zip(prev, wins) if s0 < st <= s1]
+    # the windows (p, st] inside the fit window; where none is, those that overlap it
+    # (the last window if none does), and the result says so (windows_inside False,
+    # windows_span: the strain they cover)
+    sel = [(p, st, tab) for p, (st, tab) in zip(prev, wins) if p >= s0 and st <= s1]
+    inside = bool(sel)
+    if not sel:
+        sel = [(p, st, tab) for p, (st, tab) in zip(prev, wins) if st > s0 and p < s1]
     if not sel:
         sel = [(prev[-1], wins[-1][0], wins[-1][1])]
     padded = pad_windows([(st, tab) for _, st, tab in sel])
@@ -228,7 +242,9 @@ def measured(outdir, start=1.0, end=None):
     vx = np.where(ok, np.sum(acc["nv"], axis=0) / np.where(ok, cnt, 1), np.nan)
     h, v, d = (float(np.mean(acc[k])) for k in ("h", "v", "d"))
     band = tuple(float(np.mean([b[j] for b in acc["band"]])) for j in range(4))
+    span = [float(np.interp(x, steps, s["strain_now"])) for x in (sel[0][0], sel[-1][1])]
     res = {"outdir": outdir, "start": start, "end": end, "windows": len(sel),
+           "windows_inside": inside, "windows_span": span,
            "h": h, "v": v, "davg": d, "gdot_nominal": v / h, "band_source": acc["src"][0],
            "band": band[:2], "z_agg": band[2], "a_agg": band[3],
            "profile": {"zeta": zeta, "vx_over_v": vx, "count": cnt / len(sel)}}
@@ -283,7 +299,9 @@ def use_measured(res, outdir, reading="agg", start=None, end=None):
     for k in [k for k in res if k.endswith("_ti") and hasattr(res[k], "_replace")]:
         f = res[k]
         res[k + "_nominal"] = f
-        res[k] = f._replace(slope=f.slope / ratio, slope_err=f.slope_err / ratio)
+        res[k] = f._replace(slope=f.slope / ratio, slope_err=f.slope_err / ratio,
+                            slope_err_iid=(f.slope_err_iid / ratio if math.isfinite(f.slope_err_iid)
+                                           else f.slope_err_iid))
     res["gdot_reading"], res["gdot_ratio"], res["gdot_ratio_err"] = used, ratio, err
     return res
 

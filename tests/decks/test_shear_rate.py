@@ -99,7 +99,9 @@ class ShearRate(unittest.TestCase):
     def test_slopes_of_a_piecewise_profile(self):
         zeta = write_run(self.d, dry_slope=0.6)
         r = shear_rate.measured(self.d, start=0.5)
-        self.assertEqual(r["windows"], 8)           # windows end at strain 1 ... 8, all after 0.5
+        # windows (0, 1], (1, 2], ..., (7, 8] in strain: the seven that start after 0.5
+        self.assertEqual(r["windows"], 7)
+        self.assertTrue(r["windows_inside"])
         # central half: the profile there is S_MID except the band; an independent fit
         c = (zeta >= 0.25) & (zeta <= 0.75)
         self.assertAlmostEqual(r["central"], np.polyfit(zeta[c], f_all(zeta[c]), 1)[0], places=6)
@@ -175,9 +177,24 @@ class ShearRate(unittest.TestCase):
 
     def test_start_selects_the_windows(self):
         write_run(self.d, windows=8)
-        # strain 8 over 8 windows: windows end at strain 1, 2, ..., 8
-        self.assertEqual(shear_rate.measured(self.d, start=4.5)["windows"], 4)
+        # strain 8 over 8 windows: windows end at strain 1, 2, ..., 8; only those inside
+        # the fit window count: (5, 6], (6, 7], (7, 8] for a fit from 4.5 on
+        self.assertEqual(shear_rate.measured(self.d, start=4.5)["windows"], 3)
         self.assertEqual(shear_rate.measured(self.d, start=0.0, end=3.0)["windows"], 3)
+
+    def test_no_window_inside_the_fit(self):
+        # a fit from strain 1.2 to 1.8 holds no window: the one that overlaps it, (1, 2],
+        # is used and the result says so (before: the last window, (7, 8], far outside)
+        write_run(self.d, windows=8)
+        r = shear_rate.measured(self.d, start=1.2, end=1.8)
+        self.assertFalse(r["windows_inside"])
+        self.assertEqual(r["windows"], 1)
+        self.assertAlmostEqual(r["windows_span"][0], 1.0, delta=0.02)
+        self.assertAlmostEqual(r["windows_span"][1], 2.0, delta=0.02)
+        # a window wholly inside: (2, 3] for a fit from 1.5 to 3.5
+        r = shear_rate.measured(self.d, start=1.5, end=3.5)
+        self.assertTrue(r["windows_inside"])
+        self.assertEqual(r["windows"], 1)
 
     def test_use_measured_rescales_I_and_t_i(self):
         write_run(self.d, dry_slope=0.6)
