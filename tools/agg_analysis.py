@@ -164,8 +164,11 @@ def trend_fit(t, y):
     [0, 1); n_eff = n (1 - phi) / (1 + phi), at least 3; both errors are the independent
     samples' ones times sqrt(n / n_eff), i.e. sqrt((1 + phi) / (1 - phi)), and the
     residual variance is divided by n - 2 n / n_eff instead of n - 2 (the line takes two
-    of the n_eff independent samples).  tests/decks/test_agg_errors.py checks the 1-sigma coverage on
-    synthetic AR(1) series."""
+    of the n_eff independent samples).  tests/decks/test_agg_errors.py checks the 1-sigma
+    coverage on synthetic AR(1) series: 65-72 % for phi 0.6-0.98 and 150-1000 samples.  In
+    the limit of a random walk (phi -> 1, n_eff at its floor) the error is about 2/3 of the
+    slope's real scatter (coverage near 50 %): a lower bound, as is any error from one
+    window whose residuals wander more slowly than the window is long."""
     f = linfit(t, y)
     n = f.n
     if n < 4 or not math.isfinite(f.slope):

@@ -319,10 +319,11 @@ def _analyse_mode(m, use, I, xi, fits, extra, nboot, erosion_floor):
     if m == "e":
         X0 = p["X0"]
         a = c["alpha"]
-        I0 = X0 ** (1.0 / a) if X0 > 0 else 0.0
+        # alpha = 0: the threshold X0 does not involve I, and I0 is not defined
+        I0 = (X0 ** (1.0 / a) if a != 0 else math.nan) if X0 > 0 else 0.0
         # error propagation of I0 = X0^(1/alpha)
-        dI0 = 0.0
-        if X0 > 0:
+        dI0 = 0.0 if a != 0 else math.nan
+        if X0 > 0 and a != 0:
             dI0 = I0 * math.hypot(p["X0_err"] / (a * X0), math.log(X0) * c["alpha_err"] / a ** 2)
         fits["I0"], fits["I0_err"] = I0, dI0
         extra["X0"], extra["X0_err"], extra["misclassified"] = X0, p["X0_err"], p["misclassified"]

@@ -3,7 +3,8 @@ agg_analysis, fixed_time, collapse and sweep), without LAMMPS.
 
 Errors: on synthetic series of a linear trend plus AR(1) noise of known phi, the 1-sigma
 interval of trend_fit must hold the true slope in about 68 % of the realisations (60-75 %
-asserted), while the error of independent samples does not (it covers far less).
+asserted), while the error of independent samples does not (it covers far less); in the
+random-walk limit (phi -> 1) it is a lower bound, about 2/3 of the scatter.
 Window: the fit window runs in time, so samples after half the members are eroded never
 enter it when the strain v t / h falls as h jumps; the sample at exactly M_e = 0.5 is
 half eroded."""
@@ -56,6 +57,22 @@ class CorrelatedErrors(unittest.TestCase):
                     self.assertLessEqual(c, 0.75)
                     # independent samples: 0.68 only at phi = 0; here far below
                     self.assertLess(c_iid, 0.45)
+
+    def test_random_walk_is_a_lower_bound(self):
+        # the limit phi -> 1 (a random walk, as a count of broken bonds may be over a short
+        # window): n_eff sits at its floor of 3 and the error is about 2/3 of the slope's
+        # scatter, coverage near 50 %; still far above the independent samples' error
+        rng = np.random.default_rng(5)
+        n, hit, hit_iid = 300, 0, 0
+        t = np.linspace(0.0, 2.0, n)
+        for _ in range(400):
+            y = 0.3 * t + 0.01 * np.cumsum(rng.standard_normal(n))
+            f = agg_analysis.trend_fit(t, y)
+            hit += abs(f.slope - 0.3) <= f.slope_err
+            hit_iid += abs(f.slope - 0.3) <= f.slope_err_iid
+        self.assertGreater(hit / 400, 0.40)
+        self.assertLess(hit / 400, 0.62)
+        self.assertLess(hit_iid / 400, 0.1)
 
     def test_independent_samples_unchanged(self):
         # white noise: the correction stays near 1 and the coverage near 68 %
