@@ -18,8 +18,9 @@ xi*I are equal by design and n plays no part.  The residual
 
     r = ln y1 - ln y2 - n (ln X1 - ln X2)
 
-has the error sqrt(s1^2 + s2^2), s the relative error of each rate: its slope error and
-the realisation scatter (the relative sd of K t_i over the realisations of DIR when it has
+has the error sqrt(s1^2 + s2^2), s the relative error of each rate: its slope error
+(corrected for the correlation of successive samples: agg_analysis.trend_fit) and the
+realisation scatter (the relative sd of K t_i over the realisations of DIR when it has
 two or more, else the fixed-time sweep's scatter model, --scatter fits.json).  |r| / error
 below 2: the pair collapses.
 
@@ -78,22 +79,28 @@ def study_law(m, I, xi):
     return A * (xi * I) ** n
 
 
+# the bridge volume / V(d_min sphere) of params.in (SPEC 8's choice), the scene's default
+VBF = 5e-3
+
+
 def point_meta(spec):
-    """Scene of a points.txt line: {'name', 'size', 'formation', 'kn', 'perturb', vars}."""
+    """Scene of a points.txt line: {'name', 'size', 'formation', 'kn', 'Vbf', 'perturb', vars}."""
     w = spec.split()
     v = {w[k + 1]: w[k + 2] for k in range(1, len(w) - 2) if w[k] == "-var"}
     return {"name": w[0], "size": v.get("size", "reduced"), "formation": v.get("formation", "contact"),
-            "kn": float(v.get("kn", "1e6")), "perturb": int(v.get("perturb", "0")),
+            "kn": float(v.get("kn", "1e6")), "Vbf": float(v.get("Vbf", VBF)), "perturb": int(v.get("perturb", "0")),
             "I_target": float(v["I_target"]), "gamma_s": float(v["gamma_s"]), "vars": v}
 
 
 def scene_key(p):
-    return (p["size"], p["formation"], p["kn"])
+    """(size, formation, k_n, V_b / V(d_min sphere)): runs of one scene pair and fit together."""
+    return (p["size"], p["formation"], p["kn"], p.get("Vbf", VBF))
 
 
 def scene_label(key):
-    size, form, kn = key
-    return f"{size}, formation {form}, k_n {kn:.0e}".replace("e+0", "e") + " N/m"
+    size, form, kn, vbf = key
+    return (f"{size}, formation {form}, k_n {kn:.0e}".replace("e+0", "e") + " N/m"
+            + ("" if math.isclose(vbf, VBF) else f", V_b {vbf:g} V(d_min)"))
 
 
 def read_points(d):
@@ -147,9 +154,16 @@ def analyse_point(d, p, start=1.0, window="half", end_at=None):
     # -var stop_eroded F (in.shear): the run ended once M_e >= F; what came before is the
     # full run's, so only M_e at the end, the curves and the cluster count stop there
     row["ended_eroded"] = bool(row["stop_eroded"] > 0 and row["Me_end"] >= row["stop_eroded"])
+    # the profile windows the shear rate comes from: inside the fit window, or (none
+    # inside: a run that ended early has one window from strain 0) overlapping it
+    sr = r.get("shear_rate", {})
+    row["gdot_inside"] = bool(sr.get("windows_inside", True))
+    row["gdot_span"] = sr.get("windows_span")
     for m in MODES:
         f = r[f"K_{m}_ti"]
         row[f"K{m}"], row[f"K{m}_err"] = float(f.slope), float(f.slope_err)
+        # the slope error as independent samples, and the residuals' lag-1 correlation
+        row[f"K{m}_err_iid"], row[f"K{m}_phi"] = float(f.slope_err_iid), float(f.phi)
         fn = r.get(f"K_{m}_ti_nominal", f)
         row[f"K{m}_nominal"] = float(fn.slope)
         row[f"K{m}_nominal_err"] = float(getattr(fn, "slope_err", f.slope_err))
@@ -480,7 +494,15 @@ def write_markdown(d, rows, scatter, fits, verdicts, scenes, gdot, have_model, t
                   f"{r['stopped']} Its rates are fitted to strain {r['end']:.3g}"
                   + (" (half eroded, inside the part it ran)." if r["end"] < r["strain_end"]
                      else ", its last sample: they cover less than the run asked for.")]
-    L += ["", "Errors: slope error and realisation scatter, in quadrature. Realisation scatter: "
+    outside = [r for r in rows if not r["gdot_inside"]]
+    if outside:
+        L += ["", "**Shear rate outside the fit window:** no profile window lies inside the fit "
+              "window of " + ", ".join(f"{r['name']} (fit {r['start']:.3g}–{r['end']:.3g}, window "
+                                       f"{r['gdot_span'][0]:.2g}–{r['gdot_span'][1]:.2g})" for r in outside)
+              + ": their γ̇ at the agglomerate's height comes from the window that overlaps the fit "
+              "(the nominal columns do not depend on it)."]
+    L += ["", "Errors: slope error (corrected for the correlation of successive samples, "
+          "agg_analysis.trend_fit) and realisation scatter, in quadrature. Realisation scatter: "
           + ("; ".join(f"{scene_label(k)}: " + ", ".join(f"K_{m} {v[0]*100:.0f} % ({v[1]} runs)"
                                                          for m, v in s.items()) for k, s in scatter.items())
              if scatter else ("the fixed-time sweep's model (reduced scene, --scatter)" if have_model
