@@ -680,7 +680,7 @@ class RelativePaths(unittest.TestCase):
         sys.path.insert(0, os.path.join(SRC, "tools"))
         import sweep
         found = 0
-        for sub in ("fixed-time", "size-effect", "collapse"):
+        for sub in ("fixed-time", "size-effect", "collapse", "vbridge"):
             d = os.path.join(SCENE, "sweeps", sub)
             if not os.path.isfile(os.path.join(d, "points.txt")):
                 continue

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Make the beds of the bridge-volume sweep (not committed: their MD5s are, VB/agg.restart.md5):
+# the reduced scene's bed and walls once (in.bed, in.walls at 2 ranks, the recipe of
+# ../fixed-time/README.md, whose bed this is), then the probe stage at each bridge volume
+# V_b / V(d_min sphere) = VBF into VB/agg.restart (VB = vb1e-3, vb5e-3, vb2.5e-2, vb1e-1).
+# Each member gets WETF V_b of liquid before its initial bridges form, enough for all of
+# them at every V_b: in.probe's -var liqcheck 1 prints the least free liquid left on one
+# member, which must stay at or above 2/3 V_b (the largest share of a bridge a member pays;
+# the script stops otherwise).  vb5e-3 is the bed of ../fixed-time and ../collapse
+# (V_b = 5e-3, wetf 12, the defaults): its thermo rows are those of the same stages there.
+#   bash examples/agglomerate-shear/sweeps/vbridge/make_beds.sh      (about 3 min on 2 cores)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/../../../.." && pwd)
+# shellcheck disable=SC1091
+. "$here/tools/lammps-env.sh"
+# shellcheck disable=SC1090
+. "$LAMMPS_ENV"
+export OMP_NUM_THREADS=1
+PLUGIN=${CAPILLARY_PLUGIN:-$PLUGIN_BUILD/capillaryplugin.so}
+MPIRUN=${MPIRUN:-mpirun --allow-run-as-root --oversubscribe}
+dir=$(cd "$(dirname "$0")" && pwd)
+cd "$here/examples/agglomerate-shear"
+mkdir -p "$dir/bed"
+for st in bed walls; do
+  if [ "$st" = bed ] && [ -f "$dir/bed/walls.data" ]; then break; fi
+  $MPIRUN -np 2 "$LMP" -in in.$st -var plugin "$PLUGIN" -var size reduced -var out "$dir/bed" \
+    -log "$dir/bed/log.$st" > "$dir/bed/screen.$st" 2>&1 || { tail -20 "$dir/bed/screen.$st"; exit 1; }
+  echo "make_beds: in.$st: $(grep -h '^STAGE' "$dir/bed/log.$st" | tail -1)"
+done
+# V_b / V(d_min sphere) and the liquid each member gets before its bridges form (V_b units)
+for pair in 1e-3:12 5e-3:12 2.5e-2:12 1e-1:12; do
+  vbf=${pair%%:*}; wetf=${pair##*:}
+  out=$dir/vb$vbf
+  mkdir -p "$out"
+  ln -sf ../bed/walls.data "$out/walls.data"
+  $MPIRUN -np 2 "$LMP" -in in.probe -var plugin "$PLUGIN" -var size reduced -var out "$out" \
+    -var Vbf "$vbf" -var wetf "$wetf" -var liqcheck 1 -log "$out/log.probe" > "$out/screen.probe" 2>&1 \
+    || { tail -20 "$out/screen.probe"; exit 1; }
+  least=$(sed -n 's/^STAGE wet: least free liquid on one member after the initial bridges \([0-9.]*\) V_b.*/\1/p' "$out/log.probe")
+  echo "make_beds: V_b = $vbf V(d_min sphere): $(grep -h '^STAGE wet: [0-9]* wet' "$out/log.probe"); least free liquid $least V_b"
+  awk -v x="$least" 'BEGIN { exit !(x >= 2.0 / 3.0) }' \
+    || { echo "make_beds: V_b = $vbf: a member has $least V_b left, below 2/3 V_b: raise its wetf"; exit 1; }
+  md5sum "$out/agg.restart" | sed "s| .*/\(vb[^/]*/agg.restart\)$|  \1|"
+done
