@@ -25,6 +25,7 @@ for st in bed walls; do
   if [ "$st" = bed ] && [ -f "$dir/bed/walls.data" ]; then break; fi
   $MPIRUN -np 2 "$LMP" -in in.$st -var plugin "$PLUGIN" -var size reduced -var out "$dir/bed" \
     -log "$dir/bed/log.$st" > "$dir/bed/screen.$st" 2>&1 || { tail -20 "$dir/bed/screen.$st"; exit 1; }
+  sed -i "s|$here/||g" "$dir/bed/log.$st"     # paths relative to the repository in the logs
   echo "make_beds: in.$st: $(grep -h '^STAGE' "$dir/bed/log.$st" | tail -1)"
 done
 # V_b / V(d_min sphere) and the liquid each member gets before its bridges form (V_b units)
@@ -36,6 +37,7 @@ for pair in 1e-3:12 5e-3:12 2.5e-2:12 1e-1:12; do
   $MPIRUN -np 2 "$LMP" -in in.probe -var plugin "$PLUGIN" -var size reduced -var out "$out" \
     -var Vbf "$vbf" -var wetf "$wetf" -var liqcheck 1 -log "$out/log.probe" > "$out/screen.probe" 2>&1 \
     || { tail -20 "$out/screen.probe"; exit 1; }
+  sed -i "s|$here/||g" "$out/log.probe"
   least=$(sed -n 's/^STAGE wet: least free liquid on one member after the initial bridges \([0-9.]*\) V_b.*/\1/p' "$out/log.probe")
   echo "make_beds: V_b = $vbf V(d_min sphere): $(grep -h '^STAGE wet: [0-9]* wet' "$out/log.probe"); least free liquid $least V_b"
   awk -v x="$least" 'BEGIN { exit !(x >= 2.0 / 3.0) }' \
