@@ -23,6 +23,8 @@ Sources (each sweep's committed analysis, or its series where it has none):
   sweeps/collapse/results/collapse.json the collapse sweep (reduced and paper size)
   sweeps/size-effect/pN/series.dat.gz   the size-effect pair (analysed here)
   sweeps/vbridge/results/collapse.json  the bridge-volume sweep, once it has run
+sweeps/paper holds the paper-size bed only: the paper-size runs are in collapse and
+size-effect.
 
     /usr/bin/python3 tools/frontier.py [--scene examples/agglomerate-shear] [--out DIR]
 writes DIR (default SCENE/results/frontier): frontier.png, frontier.md, frontier.json.

@@ -88,6 +88,26 @@ class Pairs(unittest.TestCase):
         q = collapse.point_meta("ra1 -var I_target 0.005 -var gamma_s 0.2 -var out ra1")
         self.assertEqual((q["size"], q["formation"], q["perturb"]), ("reduced", "contact", 0))
 
+    def test_bridge_volume_is_a_scene(self):
+        # runs at another V_b (-var Vbf, the bridge-volume sweep) pair and fit only with
+        # runs of their own V_b; the default 5e-3 keeps the labels it had
+        spec = "-var I_target {} -var gamma_s {} -var formation none -var kn 1e5"
+        pts = [collapse.point_meta(f"{n} " + spec.format(I, g) + (f" -var Vbf {vb}" if vb else ""))
+               for n, I, g, vb in (("ra1", 0.005, 0.2139042436, None), ("ra2", 0.02, 0.0534760609, None),
+                                   ("ra1_vb1e-1", 0.005, 0.2139042436, "1e-1"),
+                                   ("ra2_vb1e-1", 0.02, 0.0534760609, "1e-1"))]
+        rows = []
+        for p in pts:
+            r = row(p["name"], p["I_target"], p["gamma_s"] / 0.0534760609, 1, 1, size="reduced")
+            r["Vbf"] = p["Vbf"]
+            rows.append(r)
+        got = sorted((lo["name"], hi["name"]) for lo, hi in collapse.pairs_of(rows))
+        self.assertEqual(got, [("ra1", "ra2"), ("ra1_vb1e-1", "ra2_vb1e-1")])
+        self.assertEqual(collapse.scene_label(collapse.scene_key(rows[0])),
+                         "reduced, formation none, k_n 1e5 N/m")
+        self.assertEqual(collapse.scene_label(collapse.scene_key(rows[2])),
+                         "reduced, formation none, k_n 1e5 N/m, V_b 0.1 V(d_min)")
+
 
 class FinishedOrStopped(unittest.TestCase):
     def test_which_runs_are_analysed(self):
