@@ -188,7 +188,7 @@ def plot(points, path):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("inertial number I (–), at the shear rate of each sweep's analysis")
-    ax.set_ylabel("ξ = γ_s / (σ_p ⟨d⟩) (–)")
+    ax.set_ylabel("cohesion index ξ = π γ_s cos θ / (σ_p ⟨d⟩) (–)")
     ax.grid(True, which="major", lw=0.3, color="0.85")
     ax.set_xlim(5e-4, 0.5)
     ax.set_ylim(0.3, 12)
