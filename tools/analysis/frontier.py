@@ -116,18 +116,21 @@ def from_fixed_time(scene):
     return out
 
 
-def from_collapse(scene):
-    path = os.path.join(scene, "sweeps", "collapse", "results", "collapse.json")
+def collapse_points(path, sweep_name, scene_of):
+    """The runs of a collapse.json written by tools/analysis/collapse.py; scene_of(row)
+    names each run's scene."""
     if not os.path.isfile(path):
         return []
     with open(path) as f:
         rows = json.load(f)["rows"]
-    out = []
-    for r in rows:
-        sc = f"{r['size']}, formation {r['formation']}, k_n {r['kn']:.0e}".replace("e+0", "e")
-        out.append(point("collapse", r["name"], sc, r["I"], r["I_nominal"], r["xi"], r["Me_end"],
-                         r["dispersed"], r.get("gdot_reading", "agg")))
-    return out
+    return [point(sweep_name, r["name"], scene_of(r), r["I"], r["I_nominal"], r["xi"],
+                  r["Me_end"], r["dispersed"], r.get("gdot_reading", "agg")) for r in rows]
+
+
+def from_collapse(scene):
+    return collapse_points(
+        os.path.join(scene, "sweeps", "collapse", "results", "collapse.json"), "collapse",
+        lambda r: f"{r['size']}, formation {r['formation']}, k_n {r['kn']:.0e}".replace("e+0", "e"))
 
 
 def from_size_effect(scene):
@@ -152,14 +155,9 @@ def from_size_effect(scene):
 
 def from_vbridge(scene):
     """The bridge-volume sweep, once run and analysed by tools/analysis/collapse.py."""
-    path = os.path.join(scene, "sweeps", "vbridge", "results", "collapse.json")
-    if not os.path.isfile(path):
-        return []
-    with open(path) as f:
-        rows = json.load(f)["rows"]
-    return [point("vbridge", r["name"], f"reduced, formation none, V_b {r.get('Vbf', 5e-3):g} V(d_min)",
-                  r["I"], r["I_nominal"], r["xi"], r["Me_end"], r["dispersed"], r.get("gdot_reading", "agg"))
-            for r in rows]
+    return collapse_points(
+        os.path.join(scene, "sweeps", "vbridge", "results", "collapse.json"), "vbridge",
+        lambda r: f"reduced, formation none, V_b {r.get('Vbf', 5e-3):g} V(d_min)")
 
 
 SOURCES = (from_fixed_strain, from_fixed_time, from_collapse, from_size_effect, from_vbridge)
