@@ -12,7 +12,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck disable=SC1091
 . "$here/tools/lammps-env.sh"
-JOBS=${JOBS:-$(nproc)}
+JOBS=${JOBS:-$(capillary_cores)}
 tree=${1:-}
 if [ -z "$tree" ]; then
   bash "$here/tools/setup-lammps.sh" >&2

@@ -12,6 +12,6 @@ echo "[build] plugin against $LAMMPS_SOURCE_DIR ($LAMMPS_VERSION_STRING) in $PLU
 cmake -S "$here" -B "$PLUGIN_BUILD" -D LAMMPS_SOURCE_DIR="$LAMMPS_SOURCE_DIR" \
   -D LAMMPS_BINARY="$LMP" ${CAPILLARY_CMAKE_ARGS:-} > "$PLUGIN_BUILD.cmake.log" 2>&1 \
   || { cat "$PLUGIN_BUILD.cmake.log"; exit 1; }
-cmake --build "$PLUGIN_BUILD" -j "$(nproc)" 2>&1 | grep -E "error|warning|Built target" || true
+cmake --build "$PLUGIN_BUILD" -j "$(capillary_cores)" 2>&1 | grep -E "error|warning|Built target" || true
 [ -f "$PLUGIN_BUILD/capillaryplugin.so" ] || { echo "[build] plugin build failed"; exit 1; }
 echo "[build] ready: $PLUGIN_BUILD/capillaryplugin.so"

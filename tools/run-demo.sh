@@ -13,11 +13,12 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 SIZE=${SIZE:-reduced}
 EXTRA=${EXTRA:-}
 OUT=${OUT:-out}
-ncores=$(nproc)
+ncores=$(capillary_cores)
 NP=${NP:-$(( ncores >= 2 ? 2 : 1 ))}
-export OMP_NUM_THREADS=1
 echo "== [1/7] LAMMPS and the plugin"
+# the build on every core; OMP_NUM_THREADS=1 (one thread per MPI rank) only for the runs
 bash "$here/tools/build.sh"
+export OMP_NUM_THREADS=1
 # shellcheck disable=SC1091
 . "$LAMMPS_ENV"
 run_lmp() {  # run_lmp NP deck logfile

@@ -16,4 +16,4 @@ if [ "${CAPILLARY_COMPILED_IN:-1}" != 0 ]; then
 fi
 cmake -S "$here" -B "$PLUGIN_BUILD" -D CAPILLARY_COMPILED_IN_LMP="$lmp_in" > /dev/null
 echo "== tests"
-cd "$PLUGIN_BUILD" && ctest --output-on-failure -j "$(nproc)" ${CTEST_ARGS:-}
+cd "$PLUGIN_BUILD" && ctest --output-on-failure -j "$(capillary_cores)" ${CTEST_ARGS:-}
