@@ -37,11 +37,32 @@ TEST(FilmVolume, IsLiggghtsWashinoFormula)
                 1000.0;
             const BridgeShares s = film_shares(F, 0.0, li, lj);
             EXPECT_NEAR(s.v, liggghts, 1e-9 * liggghts);
-            // each pays the fraction of its own film, and the volume is what was paid
+            // each pays the fraction of its own film, and the volume is F (L_i + L_j)
+            // written out (to round-off: the rule adds the two payments)
             EXPECT_DOUBLE_EQ(s.si, F * li);
             EXPECT_DOUBLE_EQ(s.sj, F * lj);
-            EXPECT_EQ(s.v, s.si + s.sj);
+            EXPECT_NEAR(s.v, F * (li + lj), 1e-15 * F * (li + lj));
           }
+  // the volume is exactly what was paid: a case worked by hand in binary fractions, where
+  // every product and sum is exact (F = 1/4, L_i = 3/8, L_j = 1/8 of 2^-30):
+  // s_i = 3/32, s_j = 1/32, V = 1/8 of 2^-30
+  const double u = std::ldexp(1.0, -30);
+  const BridgeShares h = film_shares(0.25, 0.0, 0.375 * u, 0.125 * u);
+  EXPECT_EQ(h.si, 0.09375 * u);
+  EXPECT_EQ(h.sj, 0.03125 * u);
+  EXPECT_EQ(h.v, 0.125 * u);
+  // and on the random cases the records hold what the atoms paid, to the last bit: two
+  // atoms' payments sum to the volume both records keep (the liquid balance)
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> l(1e-13, 1e-10), f(0.01, 1.0);
+  for (int k = 0; k < 10000; k++) {
+    const double F = f(rng), li = l(rng), lj = l(rng);
+    const BridgeShares s = film_shares(F, 0.0, li, lj);
+    const double paid_i = F * li, paid_j = F * lj;    // the rule written out
+    EXPECT_EQ(s.si, paid_i);
+    EXPECT_EQ(s.sj, paid_j);
+    EXPECT_EQ(s.v, paid_i + paid_j);
+  }
 }
 
 TEST(FilmVolume, SameBitsFromEitherAtom)
@@ -91,9 +112,21 @@ TEST(Rupture, PartIsTheShareOfAFixedBridge)
   for (int k = 0; k < 10000; k++) {
     const double ri = r(rng), rj = r(rng), vb = v(rng);
     const BridgeShares s = fixed_shares(vb, ri, rj);
-    EXPECT_EQ(rupture_part(vb, ri, rj), s.si);
-    EXPECT_EQ(rupture_part(vb, rj, ri), s.sj);
+    // the share SPEC section 2 gives, written out: V r_i / (r_i + r_j), in the same
+    // floating-point operations, for the payment and for the part given back
+    const double part_i = vb * ri / (ri + rj), part_j = vb * rj / (ri + rj);
+    EXPECT_EQ(s.si, part_i);
+    EXPECT_EQ(s.sj, part_j);
+    EXPECT_EQ(rupture_part(vb, ri, rj), part_i);
+    EXPECT_EQ(rupture_part(vb, rj, ri), part_j);
+    // the two parts give back the whole bridge (to round-off)
+    EXPECT_NEAR(rupture_part(vb, ri, rj) + rupture_part(vb, rj, ri), vb, 4e-16 * vb);
   }
+  // by hand: radii 1 and 3, V = 8: parts 2 and 6 (exact in binary)
+  EXPECT_EQ(rupture_part(8.0, 1.0, 3.0), 2.0);
+  EXPECT_EQ(rupture_part(8.0, 3.0, 1.0), 6.0);
+  EXPECT_EQ(fixed_shares(8.0, 1.0, 3.0).si, 2.0);
+  EXPECT_EQ(fixed_shares(8.0, 1.0, 3.0).sj, 6.0);
   // and for a film bridge the parts follow the radii, not what was paid
   const BridgeShares f = film_shares(0.5, 0.0, 4e-11, 1e-11);
   EXPECT_NEAR(rupture_part(f.v, 4e-4, 4e-4), 0.5 * f.v, 1e-16 * f.v);
