@@ -336,25 +336,28 @@ class Tallies(ct.DeckTest):
         lam = 0.9 * math.sqrt(V / r1)
         exact = -ct.kappa(0.073, 0.0) * math.sqrt(r1 * r2) * lam * (1 - math.exp(-dr / lam))
         ref = None
-        for npr, grid in ((1, ""), (2, "processors 2 1 1")):
+        # on 2 ranks the two atoms are owned by two ranks: with newton on the force on the
+        # ghost goes home by the tallies' reverse comm; with newton off each owner tallies
+        # its own atom's side of a link to a ghost (the ghost branch)
+        for npr, grid in ((1, ""), (2, "processors 2 1 1"), (2, "newton off\nprocessors 2 1 1")):
             out, _ = ct.run(atoms_deck(atoms, f"capillary 0.073 0 volume {V!r}", style="tally yes",
                                        body=body, box=box, processors=grid, dt=dt),
                             nprocs=npr, timeout=900)
             nb, wc, wl = ct.values(out, "w")[0]
             self.assertEqual(nb, 0.0, "the bridge did not rupture")
-            self.assertRel(wc, exact, 1e-6, f"{npr} ranks")
+            self.assertRel(wc, exact, 1e-6, f"{npr} ranks, {grid!r}")
             self.assertEqual(wl, 0.0, "no lubrication, no lubrication work")
             if ref is None:
                 ref = wc
             else:
                 self.assertRel(wc, ref, 1e-12, "serial against 2 ranks")
 
-    def test_damped_approach_lubrication_work_is_the_kinetic_energy_lost(self):
-        # two spheres close in a bridge with lubrication and no capillary force
-        # (capillary 0 0); the lubrication stops them before they touch (no contact, so
-        # the contact takes no share): its work is the kinetic energy lost, to the
-        # velocity-Verlet identity dKE = W + sum_i dt^2 / (8 m_i) (|F_i,end|^2 - |F_i,0|^2)
-        r, dt, v0, gap0 = 4e-4, 1e-7, 0.5, 2e-4
+    R, DT, V0, GAP0 = 4e-4, 1e-7, 0.5, 2e-4
+
+    def run_damped(self, nprocs=1, grid=""):
+        """Two spheres closing in a bridge with lubrication only: the values the deck
+        prints before and after, and its working directory."""
+        r, dt, v0, gap0 = self.R, self.DT, self.V0, self.GAP0
         atoms = [(-r - gap0 / 2, 0.0, r, L0), (r + gap0 / 2, 0.0, r, L0)]
         m = 2600 * 4.0 / 3.0 * math.pi * r ** 3
         body = f"""
@@ -377,7 +380,8 @@ print "CAP k1 $(c_ke:%.17g) $(fx[1]:%.17g) $(fx[2]:%.17g) $(v_wl:%.17g) $(v_wc:%
 """
         box = (-3e-3, 3e-3, -2e-3, 2e-3, -2e-3, 2e-3)
         liquid = "capillary 0 0 volume 2e-11 lubrication 0.1 4e-7"
-        out, wd = ct.run(atoms_deck(atoms, liquid, style="tally yes", body=body, box=box, dt=dt))
+        out, wd = ct.run(atoms_deck(atoms, liquid, style="tally yes", body=body, box=box, dt=dt,
+                                    processors=grid), nprocs=nprocs)
         ke0, f10, f20 = ct.values(out, "k0")[0]
         ke1, f11, f21, wl, wc, nb = ct.values(out, "k1")[0]
         self.assertEqual(nb, 1.0)
@@ -385,6 +389,15 @@ print "CAP k1 $(c_ke:%.17g) $(fx[1]:%.17g) $(fx[2]:%.17g) $(v_wl:%.17g) $(v_wc:%
         self.assertGreater(min(gaps), 0.0, "the spheres touched")
         self.assertLess(ke1, 1e-3 * ke0, "the lubrication did not stop them")
         telescoped = dt * dt / (8 * m) * (f11 ** 2 + f21 ** 2 - f10 ** 2 - f20 ** 2)
+        return ke0, ke1, telescoped, wl, wc, wd
+
+    def test_damped_approach_lubrication_work_is_the_kinetic_energy_lost(self):
+        # two spheres close in a bridge with lubrication and no capillary force
+        # (capillary 0 0); the lubrication stops them before they touch (no contact, so
+        # the contact takes no share): its work is the kinetic energy lost, to the
+        # velocity-Verlet identity dKE = W + sum_i dt^2 / (8 m_i) (|F_i,end|^2 - |F_i,0|^2)
+        r, v0 = self.R, self.V0
+        ke0, ke1, telescoped, wl, wc, wd = self.run_damped()
         self.assertRel(wl, ke1 - ke0 - telescoped, 1e-10)
         self.assertEqual(wc, 0.0)
         # the dissipation rate of the bridge is f_vis v_n = f_vis^2 / c, c from its gap,
@@ -393,6 +406,22 @@ print "CAP k1 $(c_ke:%.17g) $(fx[1]:%.17g) $(fx[2]:%.17g) $(v_wl:%.17g) $(v_wc:%
         c = 1.5 * math.pi * r * r * 0.1 / (gap + 4e-7)
         self.assertGreater(flub, 1e-2 * c * v0, "the bridge barely moves: test vacuous")
         self.assertRel(diss, flub * flub / c, 1e-10)
+
+    def test_lubrication_work_on_two_ranks(self):
+        # the damped approach with the two spheres owned by two ranks: with newton on the
+        # lubrication force on the ghost copy reaches its owner through the tallies'
+        # reverse comm, with newton off each owner tallies its own side of the link (the
+        # ghost branch).  Either way the work is the kinetic energy lost (the
+        # velocity-Verlet identity, as in serial), and the serial run's to round-off.
+        ref = self.run_damped()
+        for grid in ("processors 2 1 1", "newton off\nprocessors 2 1 1"):
+            with self.subTest(grid=grid):
+                ke0, ke1, telescoped, wl, wc, _ = self.run_damped(2, grid)
+                self.assertLess(wl, 0.5 * (ke1 - ke0), "less than half the loss: a side missing")
+                self.assertRel(wl, ke1 - ke0 - telescoped, 1e-10)
+                self.assertEqual(wc, 0.0)
+                self.assertRel(wl, ref[3], 1e-12, "serial against 2 ranks")
+                self.assertRel(ke1, ref[1], 1e-10, "serial against 2 ranks")
 
     def test_off_by_default_and_kept_by_restart(self):
         # off: the outputs are 0; on, N steps + restart + N steps tallies what the run of
