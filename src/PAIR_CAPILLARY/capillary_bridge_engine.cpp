@@ -239,6 +239,7 @@ void BridgeEngine::setup_liquid()
   need_setup = 0;
   fixb->comm_bytes = 0.0;
   fixb->comm_steps = 0;
+  fixb->board_repeats = 0;
   const double *liq = atom->dvector[liquid_index];
   const int nlocal = atom->nlocal;
   double sum = 0.0;    // total free liquid, checked below

@@ -165,6 +165,7 @@ void EventProtocol::deliver(bigint *vals, int n)
     MPI_Allreduce(mine, all, n + 1, MPI_LMP_BIGINT, MPI_SUM, world);
     fixb->comm_bytes += (double) (n + 1) * sizeof(bigint);
     if (all[0] == 0) break;
+    fixb->board_repeats++;
   }
   for (int k = 0; k < n; k++) vals[k] = all[k + 1];
 }

@@ -28,7 +28,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbridge(nullptr), partner(nullptr), volume(nullptr), share(nullptr),
     carried(nullptr), selftag(nullptr), wcap_local(0.0), wlub_local(0.0), tally(0),
     ftally(nullptr), fprev(nullptr), comm_mode(COMM_LIQUID), board(nullptr),
-    comm_rmode(REVERSE_BOARD), comm_bytes(0.0), comm_steps(0), nbridge_out(nullptr),
+    comm_rmode(REVERSE_BOARD), comm_bytes(0.0), comm_steps(0), board_repeats(0), nbridge_out(nullptr),
     leaving(nullptr), nmax_grown(0), vector_stamp(-1)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix CAPILLARY/BRIDGE command: expected 'maxbridge'");
@@ -46,7 +46,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
 
   // global vector: see compute_vector()
   vector_flag = 1;
-  size_vector = 15;
+  size_vector = 16;
   global_freq = 1;
   extvector = 0;
   // per-atom vector: number of bridges
@@ -193,7 +193,8 @@ void FixCapillaryBridge::update_output()
    12, 13 bytes the liquid model packed for communication per force call
    in this run, largest rank and mean over ranks;
    14, 15 work done so far by the capillary and by the lubrication forces
-   (pair_style ... tally yes; 0 otherwise)
+   (pair_style ... tally yes; 0 otherwise); 16 deliveries of the message
+   board repeated in this run because a swap overflowed
 ------------------------------------------------------------------------- */
 
 double FixCapillaryBridge::compute_vector(int n)
@@ -238,6 +239,7 @@ double FixCapillaryBridge::compute_vector(int n)
   v[12] = all[5] / comm->nprocs;
   v[13] = all[6];
   v[14] = all[7];
+  v[15] = (double) board_repeats;
   vector_stamp = in_run ? update->ntimestep : -1;
   return v[n];
 }

@@ -116,6 +116,10 @@ class FixCapillaryBridge : public Fix {
   // collectives), and the force calls they cover; global vector elements 12 and 13
   double comm_bytes;
   bigint comm_steps;
+  // deliveries of the message board repeated because a swap had more messages than its
+  // capacity (comm_reverse doubles per atom) since the run started: element 16, the same
+  // on every rank (the repeat is decided by a reduction)
+  bigint board_repeats;
 
  private:
   double *nbridge_out;    // per-atom output (a double copy of nbridge)
@@ -124,7 +128,7 @@ class FixCapillaryBridge : public Fix {
   bool outside_box(int i) const;
   // compute_vector: the reduced values of this step, one reduction for all elements
   // during a run (outside a run every call sums again: set may have changed d_liquid)
-  double vector_cache[15];
+  double vector_cache[16];
   bigint vector_stamp;
   std::vector<char> changed;
   std::vector<int> changed_list;
