@@ -11,7 +11,8 @@ x = 0), atom X just right of the cut is bridged to N atoms of rank 0, all of low
 cone around one direction, and to atom B of rank 1 beyond it.  X and B are moved straight
 away from the cone's apex direction between runs, so that the N bridges stretch alike and
 all rupture in the same step, each judged by rank 0 (the lower ID's owner): N RUPTURE
-messages on the one ghost X, in a swap of two ghosts (X and B), which carries 2.  The
+messages on the one ghost X, more than its swap carries at once (B lies beyond the ghost
+cut-off of rank 0, so X is alone in it and the swap carries one message).  The
 ruptures' liquid migrates (film volumes, migration bridges 0.5) into X-B, the bridge that
 survives.  Serially there are no ghosts and nothing to repeat; the bridges, their volumes
 and every atom's free liquid must be the serial run's to the last bit (film volumes and
