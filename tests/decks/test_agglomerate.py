@@ -83,6 +83,24 @@ def parse(out, tag="a"):
     return [dict(zip(NAMES + ["free", "inbr"], r)) for r in rows]
 
 
+def bridge_pairs(path):
+    """{step: set of (id1, id2)} of a dump local of compute capillary/bridges columns 1, 2."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    out, k = {}, 0
+    while k < len(lines):
+        if lines[k].startswith("ITEM: TIMESTEP"):
+            step, n = int(lines[k + 1]), int(lines[k + 3])
+            while not lines[k].startswith("ITEM: ENTRIES"):
+                k += 1
+            out[step] = {tuple(int(float(w)) for w in l.split()[:2])
+                         for l in lines[k + 1:k + 1 + n]}
+            k += n + 1
+        else:
+            k += 1
+    return out
+
+
 def ring(n=6, d=DMIN, centre=(0.005, 0.005, 0.005)):
     """n touching spheres on a regular polygon of side d (gap 0 between
     neighbours, second neighbours far beyond d_rupt for n = 6)."""
@@ -320,13 +338,47 @@ fix shear all deform 1 xz erate {rate} remap v
             f"run {every}\n{report()}" for _ in range(steps // every))
         return body
 
+    # every bridge's pair of IDs at every step, and the bridge store's count: the bonds
+    # counted by a second code path, the events seen as pairs that appear and vanish
+    STORE = ("compute brl all capillary/bridges\n"
+             "dump brl all local 1 bridges.dump c_brl[1] c_brl[2]\n")
+    STORE_PRINT = 'print "CAP st $(step) $(f_CAPILLARY_BRIDGES[1])"\n'
+
     def test_bookkeeping(self):
         atoms, vel, wet, L = sheared_bed(rate=RATE)
-        out, _ = ct.run(deck(self.shear_deck(3000), wet=ids(wet), integrate=True,
-                             agg="fix agg all agglomerate 100", gamma=WEAK),
-                        extra_files={"in.data": data_file(atoms, L, vel)})
+        body = self.shear_deck(3000, extra=self.STORE + "run 0\n" + self.STORE_PRINT).replace(
+            report(), report() + self.STORE_PRINT)
+        out, wd = ct.run(deck(body, wet=ids(wet), integrate=True,
+                              agg="fix agg all agglomerate 100", gamma=WEAK),
+                         extra_files={"in.data": data_file(atoms, L, vel)})
         rows = parse(out)
         self.assertEqual(len(rows), 30)
+        store = ct.values(out, "st")
+        self.assertEqual(len(store), 31)
+        pairs = bridge_pairs(os.path.join(wd, "bridges.dump"))
+        self.assertEqual(sorted(pairs), list(range(3001)))
+        # the breakage readings against counts that fix agglomerate does not make: the
+        # bonds of the first analysis (step 0, after its drainage) are the bridges of the
+        # dump then, the bonds now the dump's now; a bond lost (ruptured or drained) is a
+        # pair present at one step and gone at the next, a bond formed one that appears;
+        # the initial bonds lost are the pairs of step 0 missing now
+        b0 = pairs[0]
+        self.assertGreater(len(b0), 0)
+        lost = formed = 0
+        for (step, nstore), r in zip(store[1:], rows):
+            step = int(step)
+            for t in range(step - 99, step + 1):
+                lost += len(pairs[t - 1] - pairs[t])
+                formed += len(pairs[t] - pairs[t - 1])
+            now = pairs[step]
+            self.assertEqual(len(now), nstore, "the dump and the store disagree")
+            nb0, nb, lost0 = len(b0), len(now), len(b0 - now)
+            self.assertEqual((r["nbond0"], r["nbond"]), (nb0, nb), f"step {step}")
+            self.assertEqual((r["lost"], r["formed"], r["lost0"]), (lost, formed, lost0),
+                             f"step {step}")
+            self.assertEqual(r["Mb_every"], lost / nb0)
+            self.assertEqual(r["Mb_initial"], lost0 / nb0)
+            self.assertEqual(r["Mb_net"], (nb0 - nb) / nb0)
         self.assertGreater(rows[-1]["lost"], 0, "no breakage: test vacuous")
         self.assertGreater(rows[-1]["nlost"], 0, "no erosion: test vacuous")
         self.assertGreater(rows[-1]["formed"], 0, "no bond formed: the readings of M_b coincide")
@@ -334,10 +386,7 @@ fix shear all deform 1 xz erate {rate} remap v
         for r in rows:
             self.assertEqual(r["nbond"], r["nbond0"] - r["lost"] + r["formed"])
             self.assertRel(r["free"] + r["inbr"] + r["drained"], r["liquid0"], 1e-12)
-            # the three readings of M_b, and the default one in f_agg[8]
-            self.assertEqual(r["Mb_every"], r["lost"] / r["nbond0"])
-            self.assertEqual(r["Mb_initial"], r["lost0"] / r["nbond0"])
-            self.assertEqual(r["Mb_net"], (r["nbond0"] - r["nbond"]) / r["nbond0"])
+            # the default reading in f_agg[8] (the three readings: above)
             self.assertEqual(r["Mb"], r["Mb_initial"])
             # an initial bond lost was lost at least once; bonds now include every initial
             # bond that exists: net <= initial <= every
