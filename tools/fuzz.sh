@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Run N seeded random mutations of valid decks (tests/decks/test_fuzz.py) against the
 # plugin built for LAMMPS_VERSION (default 2026): each must end in a clean ERROR or a
-# finite run.  Prints the counts of each outcome.
+# finite run.  Half the cases mutate the study's deck, half a film-volume deck with
+# migration, the tallies and the other keywords added since (formation, initial, model).
+# Prints the counts of each outcome, in all and per deck.  Each case runs serially with
+# OMP_NUM_THREADS=1 and stops after CAPILLARY_FUZZ_TIMEOUT seconds (default 60: a hang).
 #   bash tools/fuzz.sh [N=2000] [SEED=20261213]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
