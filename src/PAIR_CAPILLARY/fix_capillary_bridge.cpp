@@ -30,7 +30,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
     carried(nullptr), selftag(nullptr), wcap_local(0.0), wlub_local(0.0), tally(0),
     tally_warned(0), vmigrated_local(0.0), ncapped_local(0.0), vcapped_local(0.0),
     ftally(nullptr), fprev(nullptr), comm_mode(COMM_LIQUID), board(nullptr),
-    comm_rmode(REVERSE_BOARD), comm_bytes(0.0), comm_steps(0), nbridge_out(nullptr),
+    comm_rmode(REVERSE_BOARD), comm_bytes(0.0), comm_steps(0), board_repeats(0), nbridge_out(nullptr),
     leaving(nullptr), nmax_grown(0), vector_stamp(-1)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix CAPILLARY/BRIDGE command: expected 'maxbridge'");
@@ -48,7 +48,7 @@ FixCapillaryBridge::FixCapillaryBridge(LAMMPS *lmp, int narg, char **arg) :
 
   // global vector: see compute_vector()
   vector_flag = 1;
-  size_vector = 18;
+  size_vector = 19;
   global_freq = 1;
   extvector = 0;
   // per-atom vector: number of bridges
@@ -197,7 +197,8 @@ void FixCapillaryBridge::update_output()
    14, 15 work done so far by the capillary and by the lubrication forces
    (pair_style ... tally yes; 0 otherwise, with a warning once);
    16 liquid migrated into other bridges, 17 bridges that took the cap,
-   18 liquid the cap kept in the films (all cumulative)
+   18 liquid the cap kept in the films (all cumulative); 19 deliveries of
+   the message board repeated in this run because a swap overflowed
 ------------------------------------------------------------------------- */
 
 double FixCapillaryBridge::compute_vector(int n)
@@ -253,6 +254,7 @@ double FixCapillaryBridge::compute_vector(int n)
   v[15] = all[8];
   v[16] = all[9];
   v[17] = all[10];
+  v[18] = (double) board_repeats;
   vector_stamp = in_run ? update->ntimestep : -1;
   return v[n];
 }
