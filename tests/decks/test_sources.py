@@ -7,7 +7,7 @@
 - Every unit of the bridge engine opens with the comment that says what it owns and which
   other units it may call (the layout of issue 23).
 - The scripts build on every core: GNU nproc honours OMP_NUM_THREADS, which the run
-  scripts set to 1, and tools/run-demo.sh built LAMMPS with -j 1 (issue 33, defect 6)."""
+  scripts set to 1, and tools/run/run-demo.sh built LAMMPS with -j 1 (issue 33, defect 6)."""
 import glob
 import os
 import re
@@ -81,14 +81,14 @@ class Scripts(unittest.TestCase):
                         found.append(f"{os.path.relpath(path, ROOT)}:{n}: {line.strip()}")
         self.assertGreater(len(scripts()), 20)
         self.assertEqual(found, [], "nproc honours OMP_NUM_THREADS; count cores with "
-                         "capillary_cores (tools/lammps-env.sh)")
+                         "capillary_cores (tools/lammps/lammps-env.sh)")
         # the pattern sees what it is meant for
         self.assertIsNotNone(BARE_NPROC.search('cmake --build b -j "$(nproc)"'))
         self.assertIsNone(BARE_NPROC.search('cmake --build b -j "$(capillary_cores)"'))
         self.assertIsNone(BARE_NPROC.search("nprocs=2"))
 
     def test_demo_builds_on_every_core(self):
-        # tools/run-demo.sh and tools/build.sh as they are, in a copy of the tree whose
+        # tools/run/run-demo.sh and tools/lammps/build.sh as they are, in a copy of the tree whose
         # LAMMPS set-up is a stand-in (no LAMMPS is built) and whose cmake records its
         # arguments; the demo runs with OMP_NUM_THREADS=1 in its environment, as a user's
         # shell for MPI runs may have it.  The plugin build must get -j <all cores>.  (On
@@ -97,13 +97,14 @@ class Scripts(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix="capscripts-")
         try:
             tools = os.path.join(tmp, "tree", "tools")
-            os.makedirs(tools)
-            for f in ("run-demo.sh", "build.sh", "lammps-env.sh"):
-                shutil.copy(os.path.join(ROOT, "tools", f), tools)
+            for sub, f in (("run", "run-demo.sh"), ("lammps", "build.sh"),
+                           ("lammps", "lammps-env.sh")):
+                os.makedirs(os.path.join(tools, sub), exist_ok=True)
+                shutil.copy(os.path.join(ROOT, "tools", sub, f), os.path.join(tools, sub))
             cache, fake = os.path.join(tmp, "cache"), os.path.join(tmp, "bin")
             os.makedirs(cache)
             os.makedirs(fake)
-            with open(os.path.join(tools, "setup-lammps.sh"), "w") as f:
+            with open(os.path.join(tools, "lammps", "setup-lammps.sh"), "w") as f:
                 f.write(f"cat > {cache}/lammps-2026.env <<EOF\nLAMMPS_SOURCE_DIR=/nonexistent\n"
                         "LAMMPS_VERSION_STRING=test\nLMP=/bin/false\nEOF\n")
             with open(os.path.join(fake, "cmake"), "w") as f:
@@ -115,7 +116,7 @@ class Scripts(unittest.TestCase):
                        LAMMPS_VERSION="2026", CAP_CMAKE_LOG=log,
                        PATH=fake + os.pathsep + os.environ["PATH"])
             # the demo stops at its first LAMMPS run (/bin/false): only the build is looked at
-            subprocess.run(["bash", os.path.join(tools, "run-demo.sh")], env=env,
+            subprocess.run(["bash", os.path.join(tools, "run", "run-demo.sh")], env=env,
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=120)
             with open(log) as f:
                 builds = [l.split() for l in f if l.startswith("--build")]

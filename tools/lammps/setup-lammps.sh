@@ -23,7 +23,7 @@
 set -euo pipefail
 
 CACHE=${CAPILLARY_CACHE:-${HOME:-/root}/.cache/capillary}
-# every core, whatever OMP_NUM_THREADS says (nproc honours it; tools/lammps-env.sh
+# every core, whatever OMP_NUM_THREADS says (nproc honours it; tools/lammps/lammps-env.sh
 # capillary_cores, which this script does not source, counts the same way)
 JOBS=${JOBS:-$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)}
 V=${LAMMPS_VERSION:-2026}
