@@ -85,20 +85,7 @@ def parse(out, tag="a"):
 
 def bridge_pairs(path):
     """{step: set of (id1, id2)} of a dump local of compute capillary/bridges columns 1, 2."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    out, k = {}, 0
-    while k < len(lines):
-        if lines[k].startswith("ITEM: TIMESTEP"):
-            step, n = int(lines[k + 1]), int(lines[k + 3])
-            while not lines[k].startswith("ITEM: ENTRIES"):
-                k += 1
-            out[step] = {tuple(int(float(w)) for w in l.split()[:2])
-                         for l in lines[k + 1:k + 1 + n]}
-            k += n + 1
-        else:
-            k += 1
-    return out
+    return {step: set(p) for step, p in ct.bridge_pairs_by_step(path).items()}
 
 
 def ring(n=6, d=DMIN, centre=(0.005, 0.005, 0.005)):

@@ -69,19 +69,7 @@ write_dump all custom final.dump id d_liquid f_CAPILLARY_BRIDGES modify sort id 
 
 def bridges_by_step(path):
     """{step: sorted list of (id1, id2)} of a dump local of capillary/bridges."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    out, k = {}, 0
-    while k < len(lines):
-        if lines[k].startswith("ITEM: TIMESTEP"):
-            step, n = int(lines[k + 1]), int(lines[k + 3])
-            while not lines[k].startswith("ITEM: ENTRIES"):
-                k += 1
-            out[step] = sorted(tuple(int(float(x)) for x in l.split()[:2])
-                               for l in lines[k + 1:k + 1 + n])
-            k += n
-        k += 1
-    return out
+    return ct.bridge_pairs_by_step(path)
 
 
 def thermo_rows(out):
