@@ -111,6 +111,7 @@ void BridgeEngine::init_style(const double *maxrad_dynamic, const double *maxrad
   fixb->board = &protocol.board;
   liquid_active = any && liquid_index >= 0;
   fixb->enable_tally(liquid_active && input.tally);
+  fixb->tally_asked = input.tally;
   links.tally = fixb->tally;
   // film volumes without 'max': the implicit cap 2 F x L_max, L_max the largest film
   // present at the first set-up with liquid or given to new atoms (fix capillary/wet),

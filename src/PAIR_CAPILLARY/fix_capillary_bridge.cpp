@@ -204,7 +204,9 @@ void FixCapillaryBridge::update_output()
 double FixCapillaryBridge::compute_vector(int n)
 {
   const double perstep = comm_steps > 0 ? comm_bytes / (double) comm_steps : 0.0;
-  if ((n == 13 || n == 14) && !tally && !tally_warned) {
+  // 0 because the tallies were not asked for (with 'tally yes' and no liquid they are 0
+  // because nothing is tallied: no warning)
+  if ((n == 13 || n == 14) && !tally && !tally_asked && !tally_warned) {
     tally_warned = 1;
     if (comm->me == 0)
       error->warning(FLERR, "pair {}: f_{}[{}] (the work of the {} forces) is 0 without "

@@ -69,6 +69,7 @@ class FixCapillaryBridge : public Fix {
   double vmigrated_local, ncapped_local, vcapped_local;
   double **ftally, **fprev;
   void enable_tally(int on);
+  int tally_asked = 0;    // 'tally yes' was given (the tallies run only with liquid as well)
 
   int add_bridge(int i, tagint jtag, double v, double s);    // 0 if full
   int remove_bridge(int i, tagint jtag, double &v);          // 0 if absent

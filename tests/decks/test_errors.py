@@ -337,6 +337,10 @@ class Warnings(ct.DeckTest):
         self.assertIn("f_CAPILLARY_BRIDGES[14]", warnings(out, "tally yes")[0])
         out, _ = ct.run(deck(style="tally yes", extra=thermo))
         self.assertEqual(warnings(out, "tally yes"), [])
+        # 'tally yes' on a deck with no capillary pair: 0 because nothing is tallied, not
+        # because the tallies are off, so no WARNING says to give 'tally yes'
+        out, _ = ct.run(deck(liquid="", style="tally yes", extra=thermo))
+        self.assertEqual(warnings(out, "tally yes"), [])
         # the other outputs do not warn
         out, _ = ct.run(deck(extra="thermo_style custom step f_CAPILLARY_BRIDGES[1]\nrun 10\n"))
         self.assertEqual(warnings(out, "tally yes"), [])
