@@ -632,7 +632,9 @@ def plot_curves(d, rows):
                 if r["end"] < r["strain_end"]:
                     # where the fits end: half the members eroded
                     ax.axvline(r["end"], color=ci[r["I_target"]], lw=0.8, ls="--")
-            label_strain_panel(ax, lab, f"{scene_label(key)}; ξI = {xiI} (nominal)")
+            # the row's scene once, over its middle panel, on two lines: three copies of a
+            # long scene name ran into each other
+            label_strain_panel(ax, lab, f"{scene_label(key)}\nξI = {xiI} (nominal)" if j == 1 else "")
         axes[i][0].legend(fontsize=7, title="dashed: fits end (half eroded)", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "results", "curves.png"), dpi=100)
