@@ -18,40 +18,26 @@ FixStyle(wall/gran/capillary,FixWallGranCapillary);
 #ifndef LMP_FIX_WALL_GRAN_CAPILLARY_H
 #define LMP_FIX_WALL_GRAN_CAPILLARY_H
 
-#include "capillary_wall_bridges.h"
+#include "capillary_wall_gran.h"
 #include "fix_wall_gran.h"
 
 namespace LAMMPS_NS {
 
-class FixWallGranCapillary : private WallLiquidArgs, public FixWallGran, public CapillaryWallFix {
+// the liquid side, outputs and per-atom data: CapillaryWallGran (capillary_wall_gran.h)
+class FixWallGranCapillary : public CapillaryWallGran<FixWallGran> {
  public:
   FixWallGranCapillary(class LAMMPS *, int, char **);
-  ~FixWallGranCapillary() override;
-  void init() override;
-  // (the parent's post_force_respa calls post_force at the outermost level)
-  void post_force(int) override;
 
-  double compute_vector(int) override;
-  double memory_usage() override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
 
-  WallBridges *wall_bridges() override { return wb; }
-
  private:
-  WallBridges *wb;
-  int cylinder;      // LAMMPS 2021's zcylinder
+  int cylinder;    // LAMMPS 2021's zcylinder
   double cylr;
-  void bridges();    // the liquid bridges of this step
+  double wlo, whi, vwall[3];    // this step's walls and their velocity
+  void wall_of_step() override;
+  bool wall_point(int, double &, double *, double *) override;
+  void check_wall() override;    // a plane (or 2021's zcylinder)
 };
 
 }    // namespace LAMMPS_NS

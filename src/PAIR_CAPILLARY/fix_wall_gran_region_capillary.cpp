@@ -11,7 +11,6 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "memory.h"
 #include "region.h"
 #include "update.h"
 
@@ -26,43 +25,19 @@ using namespace LAMMPS_NS;
 /* ---------------------------------------------------------------------- */
 
 FixWallGranRegionCapillary::FixWallGranRegionCapillary(LAMMPS *lmp, int narg, char **arg) :
-    WallLiquidArgs(lmp, narg, arg), FixWallGranRegion(lmp, nlammps(), lammps_argv()), wb(wall.get())
+    CapillaryWallGran(lmp, narg, arg), region_now(nullptr), moving(0)
 {
-  wb->set_owner(this);
-  if (!wb->wet()) return;
-  vector_flag = 1;
-  size_vector = WallBridges::NVECTOR;
-  global_freq = 1;
-  extvector = 0;
-  local_flag = 1;
-  size_local_cols = WallBridges::NROW;
-  local_freq = 1;
-  size_local_rows = 0;
-  restart_peratom = 1;
-  maxexchange += WallBridges::NEXCHANGE;
-  wb->grow(atom->nmax);
-}
-
-FixWallGranRegionCapillary::~FixWallGranRegionCapillary()
-{
-  // the wall bridges go with the base WallLiquidArgs
-}
-
-void FixWallGranRegionCapillary::init()
-{
-  FixWallGranRegion::init();
-  wb->init();
 }
 
 /* ----------------------------------------------------------------------
-   the parent's contacts (it also moves a dynamic region to this step),
-   then the bridges
+   the region of this step (the parent's post_force has moved a dynamic one)
 ------------------------------------------------------------------------- */
 
-void FixWallGranRegionCapillary::post_force(int vflag)
+void FixWallGranRegionCapillary::wall_of_step()
 {
-  FixWallGranRegion::post_force(vflag);
-  if (wb->wet()) bridges();
+  region_now = CapillaryCompat::find_region(domain, idregion);
+  if (!region_now) error->all(FLERR, "fix {}: region {} does not exist", style, idregion);
+  moving = region_now->dynamic_check();
 }
 
 /* ----------------------------------------------------------------------
@@ -71,121 +46,22 @@ void FixWallGranRegionCapillary::post_force(int vflag)
    plane there; the surface's velocity at that point for a moving region
 ------------------------------------------------------------------------- */
 
-void FixWallGranRegionCapillary::bridges()
+bool FixWallGranRegionCapillary::wall_point(int i, double &gap, double *n, double *vw)
 {
-  Region *reg = CapillaryCompat::find_region(domain, idregion);
-  if (!reg) error->all(FLERR, "fix {}: region {} does not exist", style, idregion);
-  const int dynamic = reg->dynamic_check();
-  if (!wb->begin_step(groupbit)) {
-    wb->end_step();
-    return;
-  }
-  double **x = atom->x;
-  const double *radius = atom->radius;
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit) || !wb->wants(i)) continue;
-    const int nc = reg->surface(x[i][0], x[i][1], x[i][2], radius[i] + wb->reach(i));
-    int ic = -1;
-    for (int k = 0; k < nc; k++)
-      if (ic < 0 || reg->contact[k].r < reg->contact[ic].r) ic = k;
-    if (ic < 0 || !(reg->contact[ic].r > 0.0)) {
-      wb->apart(i);
-      continue;
-    }
-    const double r = reg->contact[ic].r;
-    const double n[3] = {reg->contact[ic].delx / r, reg->contact[ic].dely / r,
-                         reg->contact[ic].delz / r};
-    double vw[3] = {0.0, 0.0, 0.0};
-    if (dynamic) reg->velocity_contact(vw, x[i], ic);
-    wb->apply(i, r - radius[i], n, vw);
-  }
-  wb->end_step();
-}
-
-/* ---------------------------------------------------------------------- */
-
-double FixWallGranRegionCapillary::compute_vector(int n)
-{
-  return wb->compute_vector(n);
-}
-
-double FixWallGranRegionCapillary::memory_usage()
-{
-  return FixWallGranRegion::memory_usage() + (wb ? wb->memory_usage() : 0.0);
-}
-
-void FixWallGranRegionCapillary::grow_arrays(int nmax)
-{
-  FixWallGranRegion::grow_arrays(nmax);
-  if (wb && wb->wet()) wb->grow(nmax);
-}
-
-void FixWallGranRegionCapillary::copy_arrays(int i, int j, int delflag)
-{
-  FixWallGranRegion::copy_arrays(i, j, delflag);
-  if (wb->wet()) wb->copy(i, j);
-}
-
-void FixWallGranRegionCapillary::set_arrays(int i)
-{
-  FixWallGranRegion::set_arrays(i);
-  if (wb->wet()) wb->set(i);
-}
-
-int FixWallGranRegionCapillary::pack_exchange(int i, double *buf)
-{
-  int n = FixWallGranRegion::pack_exchange(i, buf);
-  if (wb->wet()) n += wb->pack_exchange(i, buf + n);
-  return n;
-}
-
-int FixWallGranRegionCapillary::unpack_exchange(int nlocal, double *buf)
-{
-  int n = FixWallGranRegion::unpack_exchange(nlocal, buf);
-  if (wb->wet()) n += wb->unpack_exchange(nlocal, buf + n);
-  return n;
-}
-
-/* ----------------------------------------------------------------------
-   per-atom restart: the parent's set (count first, or nothing without
-   history), the wall bridge record appended as its last values
-------------------------------------------------------------------------- */
-
-int FixWallGranRegionCapillary::pack_restart(int i, double *buf)
-{
-  int n = FixWallGranRegion::pack_restart(i, buf);
-  if (!wb->wet()) return n;
-  if (n == 0) n = 1;
-  n += wb->pack_restart(i, buf + n);
-  buf[0] = n;
-  return n;
-}
-
-void FixWallGranRegionCapillary::unpack_restart(int nlocal, int nth)
-{
-  FixWallGranRegion::unpack_restart(nlocal, nth);
-  if (!wb->wet()) return;
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  const int count = static_cast<int>(extra[nlocal][m]);
-  wb->unpack_restart(nlocal, &extra[nlocal][m + count - WallBridges::NRESTART]);
-}
-
-int FixWallGranRegionCapillary::size_restart(int nlocal)
-{
-  const int n = FixWallGranRegion::size_restart(nlocal);
-  if (!wb->wet()) return n;
-  return (n ? n : 1) + WallBridges::NRESTART;
-}
-
-int FixWallGranRegionCapillary::maxsize_restart()
-{
-  const int n = FixWallGranRegion::maxsize_restart();
-  if (!wb->wet()) return n;
-  return (n ? n : 1) + WallBridges::NRESTART;
+  double *xi = atom->x[i];
+  const double radius = atom->radius[i];
+  const int nc = region_now->surface(xi[0], xi[1], xi[2], radius + wb->reach(i));
+  int ic = -1;
+  for (int k = 0; k < nc; k++)
+    if (ic < 0 || region_now->contact[k].r < region_now->contact[ic].r) ic = k;
+  if (ic < 0 || !(region_now->contact[ic].r > 0.0)) return false;
+  const double r = region_now->contact[ic].r;
+  n[0] = region_now->contact[ic].delx / r;
+  n[1] = region_now->contact[ic].dely / r;
+  n[2] = region_now->contact[ic].delz / r;
+  if (moving) region_now->velocity_contact(vw, xi, ic);
+  gap = r - radius;
+  return true;
 }
 
 /* ----------------------------------------------------------------------

@@ -19,39 +19,24 @@ FixStyle(wall/gran/region/capillary,FixWallGranRegionCapillary);
 #ifndef LMP_FIX_WALL_GRAN_REGION_CAPILLARY_H
 #define LMP_FIX_WALL_GRAN_REGION_CAPILLARY_H
 
-#include "capillary_wall_bridges.h"
+#include "capillary_wall_gran.h"
 #include "fix_wall_gran_region.h"
 
 namespace LAMMPS_NS {
 
-class FixWallGranRegionCapillary : private WallLiquidArgs,
-                                   public FixWallGranRegion,
-                                   public CapillaryWallFix {
+// the liquid side, outputs and per-atom data: CapillaryWallGran (capillary_wall_gran.h)
+class FixWallGranRegionCapillary : public CapillaryWallGran<FixWallGranRegion> {
  public:
   FixWallGranRegionCapillary(class LAMMPS *, int, char **);
-  ~FixWallGranRegionCapillary() override;
-  void init() override;
-  void post_force(int) override;
 
-  double compute_vector(int) override;
-  double memory_usage() override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
 
-  WallBridges *wall_bridges() override { return wb; }
-
  private:
-  WallBridges *wb;
-  void bridges();
+  class Region *region_now;    // this step's region
+  int moving;                  // ... and whether it moves
+  void wall_of_step() override;
+  bool wall_point(int, double &, double *, double *) override;
 };
 
 }    // namespace LAMMPS_NS
