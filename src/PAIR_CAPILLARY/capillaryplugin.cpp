@@ -18,109 +18,84 @@
 
 using namespace LAMMPS_NS;
 
-static Pair *pair_granular_capillary_creator(LAMMPS *lmp)
+namespace {
+
+// the creators LAMMPS calls: the new style as a pointer to its kind's base class (a style
+// class with several bases does not start with its Fix part, so no void * in between)
+template <class T> Pair *pair_creator(LAMMPS *lmp)
 {
-  return new PairGranularCapillary(lmp);
+  return new T(lmp);
 }
 
-static Pair *pair_gran_hooke_history_capillary_creator(LAMMPS *lmp)
+template <class Base, class T> Base *style_creator(LAMMPS *lmp, int argc, char **argv)
 {
-  return new PairGranHookeHistoryCapillary(lmp);
+  return new T(lmp, argc, argv);
 }
 
-static Fix *fix_capillary_bridge_creator(LAMMPS *lmp, int argc, char **argv)
+struct Style {
+  const char *kind, *name, *info;
+  lammpsplugin_factory1 *v1;    // pair styles, made from (lmp)
+  lammpsplugin_factory2 *v2;    // fixes and computes, from (lmp, argc, argv)
+};
+
+template <class T> Style pair(const char *name, const char *info)
 {
-  return new FixCapillaryBridge(lmp, argc, argv);
+  return {"pair", name, info, (lammpsplugin_factory1 *) &pair_creator<T>, nullptr};
 }
 
-static Fix *fix_capillary_wet_creator(LAMMPS *lmp, int argc, char **argv)
+template <class T> Style fix(const char *name, const char *info)
 {
-  return new FixCapillaryWet(lmp, argc, argv);
+  return {"fix", name, info, nullptr, (lammpsplugin_factory2 *) &style_creator<Fix, T>};
 }
 
-static Fix *fix_agglomerate_creator(LAMMPS *lmp, int argc, char **argv)
+template <class T> Style compute(const char *name, const char *info)
 {
-  return new FixAgglomerate(lmp, argc, argv);
+  return {"compute", name, info, nullptr, (lammpsplugin_factory2 *) &style_creator<Compute, T>};
 }
 
-static Fix *fix_wall_gran_capillary_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixWallGranCapillary(lmp, argc, argv);
-}
-
-static Fix *fix_wall_gran_region_capillary_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixWallGranRegionCapillary(lmp, argc, argv);
-}
-
-static Compute *compute_agglomerate_contacts_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new ComputeAgglomerateContacts(lmp, argc, argv);
-}
-
-static Compute *compute_capillary_bridges_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new ComputeCapillaryBridges(lmp, argc, argv);
-}
+}    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
-  lammpsplugin_t plugin;
+  const Style styles[] = {
+      pair<PairGranularCapillary>(
+          "granular/capillary",
+          "granular contacts with capillary bridges and lubrication (CAPILLARY)"),
+      pair<PairGranHookeHistoryCapillary>(
+          "gran/hooke/history/capillary",
+          "gran/hooke/history contacts with capillary bridges and lubrication (CAPILLARY)"),
+      fix<FixCapillaryBridge>("CAPILLARY/BRIDGE",
+                              "internal store of capillary bridges (CAPILLARY)"),
+      fix<FixCapillaryWet>("capillary/wet",
+                           "new atoms of a group start with free liquid (CAPILLARY)"),
+      fix<FixAgglomerate>(
+          "agglomerate",
+          "tracks the wet agglomerate: breakage, erosion, elongation (CAPILLARY)"),
+      fix<FixWallGranCapillary>("wall/gran/capillary",
+                                "fix wall/gran with liquid bridges to the wall (CAPILLARY)"),
+      fix<FixWallGranRegionCapillary>(
+          "wall/gran/region/capillary",
+          "fix wall/gran/region with liquid bridges to the region's surface (CAPILLARY)"),
+      compute<ComputeAgglomerateContacts>(
+          "agglomerate/contacts",
+          "forces at contacts between dry particles and the agglomerate (CAPILLARY)"),
+      compute<ComputeCapillaryBridges>(
+          "capillary/bridges",
+          "one row per liquid bridge: IDs, gap, volume, forces (CAPILLARY)"),
+  };
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
-
-  plugin.version = LAMMPS_VERSION;
-  plugin.style = "pair";
-  plugin.name = "granular/capillary";
-  plugin.info = "granular contacts with capillary bridges and lubrication (CAPILLARY)";
-  plugin.author = "CAPILLARY developers";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_granular_capillary_creator;
-  plugin.handle = handle;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "gran/hooke/history/capillary";
-  plugin.info = "gran/hooke/history contacts with capillary bridges and lubrication (CAPILLARY)";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_gran_hooke_history_capillary_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "CAPILLARY/BRIDGE";
-  plugin.info = "internal store of capillary bridges (CAPILLARY)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_capillary_bridge_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "capillary/wet";
-  plugin.info = "new atoms of a group start with free liquid (CAPILLARY)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_capillary_wet_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "agglomerate";
-  plugin.info = "tracks the wet agglomerate: breakage, erosion, elongation (CAPILLARY)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_agglomerate_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "wall/gran/capillary";
-  plugin.info = "fix wall/gran with liquid bridges to the wall (CAPILLARY)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_wall_gran_capillary_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "wall/gran/region/capillary";
-  plugin.info = "fix wall/gran/region with liquid bridges to the region's surface (CAPILLARY)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_wall_gran_region_capillary_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "compute";
-  plugin.name = "agglomerate/contacts";
-  plugin.info = "forces at contacts between dry particles and the agglomerate (CAPILLARY)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_agglomerate_contacts_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "compute";
-  plugin.name = "capillary/bridges";
-  plugin.info = "one row per liquid bridge: IDs, gap, volume, forces (CAPILLARY)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_capillary_bridges_creator;
-  (*register_plugin)(&plugin, lmp);
+  for (const Style &s : styles) {
+    lammpsplugin_t plugin;
+    plugin.version = LAMMPS_VERSION;
+    plugin.style = s.kind;
+    plugin.name = s.name;
+    plugin.info = s.info;
+    plugin.author = "CAPILLARY developers";
+    if (s.v1)
+      plugin.creator.v1 = s.v1;
+    else
+      plugin.creator.v2 = s.v2;
+    plugin.handle = handle;
+    (*register_plugin)(&plugin, lmp);
+  }
 }
