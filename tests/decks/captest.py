@@ -42,6 +42,22 @@ def header(plugin=True):
     return f"plugin load {PLUGIN}\n"
 
 
+def sphere_box(box, comm=None):
+    """The opening of a deck of granular spheres in SI units: the plugin (header()), one
+    atom type in the closed box 'box' ("xlo xhi ylo yhi zlo zhi"), atoms mapped by ID,
+    velocities on ghosts; 'comm', if given, a line after comm_modify (comm_style)."""
+    comm_line = "" if comm is None else comm + "\n"
+    return header() + f"""
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+{comm_line}region box block {box}
+create_box 1 box
+"""
+
+
 def run(deck, nprocs=1, workdir=None, expect_error=False, timeout=600, extra_files=None):
     """Run a deck; returns (stdout, workdir).  Raises unless the outcome is as expected."""
     wd = workdir or tempfile.mkdtemp(prefix="captest-")

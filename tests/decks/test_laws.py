@@ -23,14 +23,7 @@ def reference(model, gamma, theta, vb, r1, r2, gaps):
 
 
 def deck(r1, r2, theta, model, cmds, pre=""):
-    return ct.header() + f"""
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.01 0.01 -0.005 0.005 -0.005 0.005
-create_box 1 box
+    return ct.sphere_box("-0.01 0.01 -0.005 0.005 -0.005 0.005") + f"""\
 create_atoms 1 single {-r1:.17g} 0 0
 create_atoms 1 single {r2:.17g} 0 0
 set atom 1 diameter {2*r1:.17g} density 2600

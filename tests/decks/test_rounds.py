@@ -34,14 +34,7 @@ def deck():
     atoms = "".join(f"create_atoms 1 single {k * s:.17g} {h if k % 2 else -h:.17g} 0\n"
                     for k in range(N))
     close = "".join(f"set atom {k + 1} y 0\n" for k in range(N))
-    return ct.header() + f"""
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block {-4 * R:.17g} {N * s + 4 * R:.17g} -0.002 0.002 -0.002 0.002
-create_box 1 box
+    return ct.sphere_box(f"{-4 * R:.17g} {N * s + 4 * R:.17g} -0.002 0.002 -0.002 0.002") + f"""\
 {atoms}
 set group all diameter {2 * R:.17g} density 2600
 fix liq all property/atom d_liquid ghost yes

@@ -12,14 +12,7 @@ def two_atoms(r1, r2, gap, gamma=0.073, theta=0.0, V=2e-11, liq=(1e-10, 1e-10), 
               extra=""):
     x1 = -r1 - gap / 2
     x2 = r2 + gap / 2
-    return ct.header() + f"""
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.01 0.01 -0.005 0.005 -0.005 0.005
-create_box 1 box
+    return ct.sphere_box("-0.01 0.01 -0.005 0.005 -0.005 0.005") + f"""\
 create_atoms 1 single {x1:.17g} 0 0
 create_atoms 1 single {x2:.17g} 0 0
 set atom 1 diameter {2*r1:.17g} density 2600

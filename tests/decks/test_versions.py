@@ -81,14 +81,7 @@ R = 4e-4
 
 
 def two_atoms(pair_coeff, dt, extra=""):
-    return ct.header() + f"""
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.01 0.01 -0.005 0.005 -0.005 0.005
-create_box 1 box
+    return ct.sphere_box("-0.01 0.01 -0.005 0.005 -0.005 0.005") + f"""\
 create_atoms 1 single {-R - 5e-7!r} 0 0
 create_atoms 1 single {R + 5e-7!r} 0 0
 set group all diameter {2 * R!r} density 2600

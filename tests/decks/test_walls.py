@@ -69,14 +69,7 @@ PAIR = (f"pair_style granular/capillary\n"
 
 def one_sphere(wall, z0, liquid=1e-10, extra="", pair=PAIR):
     """One sphere above the plane z = 0 (given by 'wall'), wet with 'liquid'."""
-    return ct.header() + f"""
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.004 0.004 -0.004 0.004 -0.001 0.004
-create_box 1 box
+    return ct.sphere_box("-0.004 0.004 -0.004 0.004 -0.001 0.004") + f"""\
 create_atoms 1 single 0 0 {z0:.17g}
 set atom 1 diameter {2*R:.17g} density {RHO}
 fix liq all property/atom d_liquid ghost yes
@@ -288,15 +281,8 @@ def container(kind_liquid=True, pour=False, extra="", nsteps=3000, dump="", tile
                      f"fix ins all pour 10 1 4767 region src diam one {2*R} dens {RHO} {RHO} "
                      "vel 0 0 0 0 -2\n")
     wig = "wiggle z 2e-5 2e-4" if wiggle else ""
-    deck = ct.header() + f"""
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-{"comm_style tiled" if tiled else ""}
-region box block -0.004 0.004 -0.004 0.004 0 0.004
-create_box 1 box
+    deck = ct.sphere_box("-0.004 0.004 -0.004 0.004 0 0.004",
+                         comm="comm_style tiled" if tiled else "") + f"""\
 {atoms}
 set group all diameter {2*R:.17g} density {RHO}
 fix liq all property/atom d_liquid ghost yes
@@ -565,14 +551,7 @@ def cluster_on_floor(wet_wall, extra=""):
     for k, (x, y) in enumerate([(0, 0), (2 * R - 1e-7, 0), (0, 2 * R - 1e-7),
                                 (2 * R - 1e-7, 2 * R - 1e-7), (2.5e-3, 2.5e-3)]):
         atoms += f"create_atoms 1 single {x:.17g} {y:.17g} {R - 1e-7:.17g}\n"
-    return ct.header() + f"""
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.004 0.004 -0.004 0.004 -0.001 0.004
-create_box 1 box
+    return ct.sphere_box("-0.004 0.004 -0.004 0.004 -0.001 0.004") + f"""\
 {atoms}
 set group all diameter {2*R:.17g} density {RHO}
 fix liq all property/atom d_liquid ghost yes
