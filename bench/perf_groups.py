@@ -7,6 +7,7 @@ from collections import defaultdict
 
 # first match wins: (part, regular expression on the symbol)
 GROUPS = [
+    ("contact kernel (CAPILLARY)", r"PairGranularCapillary::kernel|Capillary::Contact::"),
     ("bridge engine (CAPILLARY)", r"BridgeEngine|Capillary|capillary|FixAgglomerate|Agglomerate|"
                                   r"BridgeStore|FixCapillary"),
     ("contact model (LAMMPS pair granular)", r"Granular|granular|Gran[A-Z]|PairGranular|"
