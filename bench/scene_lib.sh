@@ -3,8 +3,9 @@
 # shear stage; loop times are read from the log of the shear run itself.
 # shellcheck disable=SC1091
 . "$(dirname "${BASH_SOURCE[0]}")/common.sh"
-BENCH_DIR=${BENCH_DIR:-$here/bench/out}
 SIZE=${SIZE:-reduced}
+# each size prepares its own agglomerate: bench/out (reduced), bench/out-paper, bench/out-tiny
+if [ "$SIZE" = reduced ]; then BENCH_DIR=${BENCH_DIR:-$here/bench/out}; else BENCH_DIR=${BENCH_DIR:-$here/bench/out-$SIZE}; fi
 scene_dir=$here/examples/agglomerate-shear
 
 lmp_np() {  # lmp_np NP args...
