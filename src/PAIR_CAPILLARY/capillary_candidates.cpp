@@ -201,24 +201,46 @@ void BridgeCandidates::on_contact(NeighList *list, int **touch)
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   const int *nbridge = fixb->nbridge;
+  // the atoms that could pay a share, in the order of the list, without a branch per
+  // atom: the smallest share i could pay is V_min R_i / (R_i + R_max), less a margin for
+  // round-off (1e-12, far above the rounding of the product form used here, which spares
+  // a division per atom: the test only skips atoms that cannot pay).  Payers and atoms
+  // whose liquid is spent alternate at random along the list (in LAMMPS's chute two
+  // thirds have spent it), and a branch on the test was mispredicted for about a third
+  if ((int) payers.size() < inum) payers.resize(inum);
+  int *pay = payers.data();
+  int npay = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
+    const double li = liq[i], ri = radius[i];
+    pay[npay] = i;
+    npay += (li > 0.0) & !(li * (ri + rmax_all) < (1.0 - 1e-12) * vmin_type[type[i]] * ri);
+  }
+  for (int p = 0; p < npay; p++) {
+    const int i = pay[p];
     const int ti = type[i];
-    // the smallest share i could pay: V_min R_i / (R_i + R_max), less a margin for
-    // round-off (1e-12, far above the rounding of the product form used here, which
-    // spares a division per atom: the test only skips atoms that cannot pay)
-    if (!(liq[i] > 0.0) ||
-        liq[i] * (radius[i] + rmax_all) < (1.0 - 1e-12) * vmin_type[ti] * radius[i])
-      continue;
     const int *jlist = firstneigh[i];
-    const int *touching = touch ? touch[i] : nullptr;
     const tagint *partners = fixb->partner[i];
     const int nbi = nbridge[i];
     const double *xi = x + 3 * i;
     const double ri = radius[i];
-    const int nj = numneigh[i];
+    int nj = numneigh[i];
+    // the touching neighbours first, in their order, without a branch per neighbour
+    // (touching and open pairs alternate at random along a row: a branch on the flag
+    // was mispredicted about every other pair)
+    if (touch) {
+      if ((int) touching_j.size() < nj) touching_j.resize(nj);
+      int *tj_list = touching_j.data();
+      const int *touching = touch[i];
+      int n = 0;
+      for (int jj = 0; jj < nj; jj++) {
+        tj_list[n] = jlist[jj];
+        n += (touching[jj] != 0);
+      }
+      jlist = tj_list;
+      nj = n;
+    }
     for (int jj = 0; jj < nj; jj++) {
-      if (touching && !touching[jj]) continue;
       const int j = jlist[jj] & NEIGHMASK;
       if (!(liq[j] > 0.0)) continue;
       const int tj = type[j];
@@ -228,11 +250,13 @@ void BridgeCandidates::on_contact(NeighList *list, int **touch)
       const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
       const double radsum = ri + radius[j];
       if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
-      // already bridged (the store's find_bridge, on the row of i read once)
+      // already bridged (the store's find_bridge, on the row of i read once): the whole
+      // row without an early exit, whose place along the row is random (its count is the
+      // same for every neighbour of i, so the loop's own branch is predicted)
       const tagint tj_tag = tag[j];
-      int m = 0;
-      while (m < nbi && partners[m] != tj_tag) m++;
-      if (m < nbi) continue;
+      int bridged = 0;
+      for (int m = 0; m < nbi; m++) bridged |= (partners[m] == tj_tag);
+      if (bridged) continue;
       if (lq.vrule == Capillary::VOLUME_FILM) {
         const Capillary::BridgeShares s = shares(lq, i, j);
         cand.push_back({i, j, s.v, s.si, s.sj});

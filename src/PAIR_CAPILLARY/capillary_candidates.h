@@ -75,6 +75,7 @@ class BridgeCandidates : protected Pointers {
   int liquid_index;
   std::vector<double> vmin_type;    // smallest new-bridge volume of any wet pair of a type
   std::vector<Candidate> cand;
+  std::vector<int> payers, touching_j;    // on_contact: atoms that can pay, touching neighbours
   Capillary::BridgeShares shares(const Capillary::LiquidCoeff &, int i, int j);
 };
 
