@@ -19,6 +19,15 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// four lanes (AVX2) where the compiler can build a function for it and the processor
+// has it (chosen at run time: the plugin is built for any x86-64); without FMA, so that
+// every lane does the scalar operations, one rounding each
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(CAPILLARY_NO_SIMD) && \
+    !defined(CAPILLARY_NO_AVX2)
+#define CAPILLARY_AVX2 1
+#include <immintrin.h>
+#define CAPILLARY_TARGET_AVX2 __attribute__((target("avx2")))
+#endif
 
 namespace Capillary {
 
@@ -115,6 +124,35 @@ inline __m128d exp_neg_core2(__m128d y)
   const __m128d t = _mm_set_pd(table.t[_mm_cvtsi128_si32(_mm_shuffle_epi32(idx, 1))],
                                table.t[_mm_cvtsi128_si32(idx)]);
   return _mm_mul_pd(_mm_mul_pd(t, p), two);
+}
+#endif
+
+#if defined(CAPILLARY_AVX2)
+// exp_neg_core of four values at once (AVX2): the operations of exp_neg_core2 on four
+// lanes, so the same bits as exp_neg_core lane by lane (tests/unit/test_capillary_kernel.cpp)
+CAPILLARY_TARGET_AVX2 inline __m256d exp_neg_core4(__m256d y)
+{
+  const ExpTable &table = exp_table;
+  const __m256d mf_in =
+      _mm256_add_pd(_mm256_mul_pd(y, _mm256_set1_pd(N_OVER_LN2)), _mm256_set1_pd(0.5));
+  const __m128i m = _mm256_cvttpd_epi32(mf_in);    // four ints
+  const __m256d mf = _mm256_cvtepi32_pd(m);
+  const __m256d r =
+      _mm256_sub_pd(_mm256_sub_pd(y, _mm256_mul_pd(mf, _mm256_set1_pd(LN2_OVER_N_HI))),
+                    _mm256_mul_pd(mf, _mm256_set1_pd(LN2_OVER_N_LO)));
+  const __m256d r2 = _mm256_mul_pd(r, r);
+  const __m256d inner =
+      _mm256_add_pd(_mm256_sub_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(r, _mm256_set1_pd(1.0 / 6.0))),
+                    _mm256_mul_pd(r2, _mm256_set1_pd(1.0 / 24.0)));
+  const __m256d p = _mm256_add_pd(_mm256_sub_pd(_mm256_set1_pd(1.0), r), _mm256_mul_pd(r2, inner));
+  // 2^-k: the exponent field 1023 - k of each lane, widened to 64 bits and shifted
+  const __m128i e = _mm_sub_epi32(_mm_set1_epi32(1023), _mm_srai_epi32(m, 8));
+  const __m256d two = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_cvtepi32_epi64(e), 52));
+  const __m128i idx = _mm_and_si128(m, _mm_set1_epi32(255));
+  alignas(16) int ix[4];
+  _mm_store_si128(reinterpret_cast<__m128i *>(ix), idx);
+  const __m256d t = _mm256_set_pd(table.t[ix[3]], table.t[ix[2]], table.t[ix[1]], table.t[ix[0]]);
+  return _mm256_mul_pd(_mm256_mul_pd(t, p), two);
 }
 #endif
 

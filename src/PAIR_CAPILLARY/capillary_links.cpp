@@ -29,6 +29,10 @@ BridgeLinks::BridgeLinks(LAMMPS *lmp, Pair *p, const LiquidInput &in, const Brid
     owner(p), input(in), laws(lw), fixb(nullptr), liquid_index(-1), map_stamp(-1), dirty(1),
     links_dt(-1.0), nold(0)
 {
+  block_fn = &BridgeLinks::block_sse2;
+#if defined(CAPILLARY_AVX2)
+  if (__builtin_cpu_supports("avx2")) block_fn = &BridgeLinks::block_avx2;
+#endif
 }
 
 void BridgeLinks::attach(FixCapillaryBridge *store, int index)
@@ -388,85 +392,32 @@ template <bool TALLY> void BridgeLinks::pass_links()
     return;
   }
 
-  // Blocks of links in two loops.  The first computes the common bridge (Richefeu's law,
-  // no lubrication, evaluated here, within reach) from arithmetic alone: sqrt, division
-  // and the exponential are one long chain per bridge, and without branches or stores
-  // to f the processor overlaps the chains of several bridges.  The second applies the
-  // forces in the order of the list (so f sums in the order it always did) and takes
-  // every other link through one(), which gives the same bits as before for those too.
-  // what the second loop does with a link: apply the force computed by the first (FAST),
-  // keep it for finish() (LATER: newton off, the partner's owner judges the rupture; the
-  // first loop computed it whether within reach or not, as finish() would), or one()
-  enum { FAST = 0, LATER = 1, SLOW = 2 };
-  auto common = [](int flags, int within, int yok) {
-    if ((flags & (HOT_RICHEFEU | HOT_LUB)) != HOT_RICHEFEU || !yok) return (int) SLOW;
-    if (flags & HOT_LATER) return (int) LATER;
-    return within ? (int) FAST : (int) SLOW;
-  };
-  constexpr int BLOCK = 64;
-  double bdx[BLOCK], bdy[BLOCK], bdz[BLOCK], bfp[BLOCK];
-  int slow[BLOCK];
+  // Blocks of links in two loops.  The first (block_fn) computes the common bridge
+  // (Richefeu's law, no lubrication, evaluated here, within reach) from arithmetic alone:
+  // sqrt, division and the exponential are one long chain per bridge, and without
+  // branches or stores to f the processor overlaps the chains of several bridges.  The
+  // second applies the forces in the order of the list (so f sums in the order it always
+  // did) and takes every other link through one(), which gives the same bits as before
+  // for those too.  What the second loop does with a link: apply the force computed by
+  // the first (FAST), keep it for finish() (LATER: newton off, the partner's owner judges
+  // the rupture; the first loop computed it whether within reach or not, as finish()
+  // would), or one() (SLOW)
+  Block blk;
+  const BlockFn first = block_fn;
   for (int k0 = 0; k0 < n; k0 += BLOCK) {
     const int nb = (n - k0 < BLOCK) ? n - k0 : BLOCK;
     const Hot *hb = hl + k0;
-    int b = 0;
-    // (-DCAPILLARY_NO_SIMD leaves the scalar loop alone: the same bits, for checking that)
-#if defined(__SSE2__) && !defined(CAPILLARY_NO_SIMD)
-    // two bridges per iteration: the same operations in the same order as the scalar
-    // loop below on each lane (SSE2 arithmetic is IEEE double like the scalar one), so
-    // the same bits; sqrt and division, the slowest, go two at a time
-    const __m128d zero = _mm_setzero_pd(), ylim = _mm_set1_pd(700.0);
-    for (; b + 1 < nb; b += 2) {
-      const Hot &h0 = hb[b], &h1 = hb[b + 1];
-      const double *xi0 = x + 3 * h0.i, *xj0 = x + 3 * h0.j;
-      const double *xi1 = x + 3 * h1.i, *xj1 = x + 3 * h1.j;
-      const __m128d dx = _mm_sub_pd(_mm_set_pd(xi1[0], xi0[0]), _mm_set_pd(xj1[0], xj0[0]));
-      const __m128d dy = _mm_sub_pd(_mm_set_pd(xi1[1], xi0[1]), _mm_set_pd(xj1[1], xj0[1]));
-      const __m128d dz = _mm_sub_pd(_mm_set_pd(xi1[2], xi0[2]), _mm_set_pd(xj1[2], xj0[2]));
-      const __m128d rsq =
-          _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
-      const __m128d r = _mm_sqrt_pd(rsq);
-      const __m128d rinv = _mm_div_pd(_mm_set1_pd(1.0), r);
-      const __m128d gap = _mm_sub_pd(r, _mm_set_pd(h1.radsum, h0.radsum));
-      // max(gap, 0) returns its second operand for NaN and +-0: gap > 0 ? gap : 0.0
-      const __m128d y = _mm_mul_pd(_mm_max_pd(gap, zero), _mm_set_pd(h1.invlam, h0.invlam));
-      const __m128d inrange = _mm_cmplt_pd(y, ylim);
-      const __m128d fc = _mm_mul_pd(_mm_set_pd(h1.kr, h0.kr), Capillary::exp_neg_core2(_mm_and_pd(inrange, y)));
-      _mm_storeu_pd(bfp + b, _mm_mul_pd(_mm_sub_pd(zero, fc), rinv));
-      _mm_storeu_pd(bdx + b, dx);
-      _mm_storeu_pd(bdy + b, dy);
-      _mm_storeu_pd(bdz + b, dz);
-      const int ok = _mm_movemask_pd(_mm_and_pd(inrange, _mm_cmple_pd(rsq, _mm_set_pd(h1.cutsq, h0.cutsq))));
-      const int yok = _mm_movemask_pd(inrange);
-      slow[b] = common(h0.flags, ok & 1, yok & 1);
-      slow[b + 1] = common(h1.flags, ok & 2, yok & 2);
-    }
-#endif
-    for (; b < nb; b++) {
-      const Hot &h = hb[b];
-      const double *xi = x + 3 * h.i, *xj = x + 3 * h.j;
-      const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double r = sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double gap = r - h.radsum;
-      // exp_neg(0) is 1 exactly: kappa R * 1 under overlap, without a branch on the sign
-      // of the gap (touching and open bridges alternate at random along the list)
-      const double y = (gap > 0.0 ? gap : 0.0) * h.invlam;
-      const double fc = h.kr * Capillary::exp_neg_core(y < 700.0 ? y : 0.0);
-      bfp[b] = (0.0 - fc) * rinv;
-      bdx[b] = dx;
-      bdy[b] = dy;
-      bdz[b] = dz;
-      slow[b] = common(h.flags, rsq <= h.cutsq, y < 700.0);
-    }
+    first(hb, nb, x, blk);
+    const int *slow = blk.kind;
+    const double *bfp = blk.fp, *bdx = blk.dx, *bdy = blk.dy, *bdz = blk.dz;
+    int b;
     for (b = 0; b < nb; b++) {
       const int k = k0 + b;
-      if (slow[b] == SLOW) {
+      if (slow[b] == BLOCK_SLOW) {
         one(k);
         continue;
       }
-      if (slow[b] == LATER) {
+      if (slow[b] == BLOCK_LATER) {
         deferred.push_back({k, 1, bfp[b], bdx[b], bdy[b], bdz[b]});
         continue;
       }
@@ -481,6 +432,118 @@ template <bool TALLY> void BridgeLinks::pass_links()
     }
   }
 }
+
+/* ----------------------------------------------------------------------
+   the first loop of a block of the pass: for each link its separation, the
+   force factor of the common bridge and its kind.  The SIMD versions do the
+   operations of the scalar one in the same order on each lane (packed
+   IEEE double arithmetic rounds as the scalar one does, and no FMA), so all
+   give the same bits; sqrt and division, the slowest, go two or four at a time
+------------------------------------------------------------------------- */
+
+void BridgeLinks::block_scalar(const Hot *hb, int from, int nb, const double *x, Block &o)
+{
+  for (int b = from; b < nb; b++) {
+    const Hot &h = hb[b];
+    const double *xi = x + 3 * h.i, *xj = x + 3 * h.j;
+    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double r = sqrt(rsq);
+    const double rinv = 1.0 / r;
+    const double gap = r - h.radsum;
+    // exp_neg(0) is 1 exactly: kappa R * 1 under overlap, without a branch on the sign
+    // of the gap (touching and open bridges alternate at random along the list)
+    const double y = (gap > 0.0 ? gap : 0.0) * h.invlam;
+    const double fc = h.kr * Capillary::exp_neg_core(y < 700.0 ? y : 0.0);
+    o.fp[b] = (0.0 - fc) * rinv;
+    o.dx[b] = dx;
+    o.dy[b] = dy;
+    o.dz[b] = dz;
+    o.kind[b] = block_kind(h.flags, rsq <= h.cutsq, y < 700.0);
+  }
+}
+
+void BridgeLinks::block_sse2(const Hot *hb, int nb, const double *x, Block &o)
+{
+  int b = 0;
+  // (-DCAPILLARY_NO_SIMD leaves the scalar loop alone: the same bits, for checking that)
+#if defined(__SSE2__) && !defined(CAPILLARY_NO_SIMD)
+  const __m128d zero = _mm_setzero_pd(), ylim = _mm_set1_pd(700.0);
+  for (; b + 1 < nb; b += 2) {
+    const Hot &h0 = hb[b], &h1 = hb[b + 1];
+    const double *xi0 = x + 3 * h0.i, *xj0 = x + 3 * h0.j;
+    const double *xi1 = x + 3 * h1.i, *xj1 = x + 3 * h1.j;
+    const __m128d dx = _mm_sub_pd(_mm_set_pd(xi1[0], xi0[0]), _mm_set_pd(xj1[0], xj0[0]));
+    const __m128d dy = _mm_sub_pd(_mm_set_pd(xi1[1], xi0[1]), _mm_set_pd(xj1[1], xj0[1]));
+    const __m128d dz = _mm_sub_pd(_mm_set_pd(xi1[2], xi0[2]), _mm_set_pd(xj1[2], xj0[2]));
+    const __m128d rsq =
+        _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+    const __m128d r = _mm_sqrt_pd(rsq);
+    const __m128d rinv = _mm_div_pd(_mm_set1_pd(1.0), r);
+    const __m128d gap = _mm_sub_pd(r, _mm_set_pd(h1.radsum, h0.radsum));
+    // max(gap, 0) returns its second operand for NaN and +-0: gap > 0 ? gap : 0.0
+    const __m128d y = _mm_mul_pd(_mm_max_pd(gap, zero), _mm_set_pd(h1.invlam, h0.invlam));
+    const __m128d inrange = _mm_cmplt_pd(y, ylim);
+    const __m128d fc =
+        _mm_mul_pd(_mm_set_pd(h1.kr, h0.kr), Capillary::exp_neg_core2(_mm_and_pd(inrange, y)));
+    _mm_storeu_pd(o.fp + b, _mm_mul_pd(_mm_sub_pd(zero, fc), rinv));
+    _mm_storeu_pd(o.dx + b, dx);
+    _mm_storeu_pd(o.dy + b, dy);
+    _mm_storeu_pd(o.dz + b, dz);
+    const int ok =
+        _mm_movemask_pd(_mm_and_pd(inrange, _mm_cmple_pd(rsq, _mm_set_pd(h1.cutsq, h0.cutsq))));
+    const int yok = _mm_movemask_pd(inrange);
+    o.kind[b] = block_kind(h0.flags, ok & 1, yok & 1);
+    o.kind[b + 1] = block_kind(h1.flags, ok & 2, yok & 2);
+  }
+#endif
+  block_scalar(hb, b, nb, x, o);
+}
+
+#if defined(CAPILLARY_AVX2)
+void BridgeLinks::block_avx2(const Hot *hb, int nb, const double *x, Block &o)
+{
+  int b = 0;
+  const __m256d zero = _mm256_setzero_pd(), ylim = _mm256_set1_pd(700.0);
+  for (; b + 3 < nb; b += 4) {
+    const Hot &h0 = hb[b], &h1 = hb[b + 1], &h2 = hb[b + 2], &h3 = hb[b + 3];
+    const double *xi0 = x + 3 * h0.i, *xj0 = x + 3 * h0.j;
+    const double *xi1 = x + 3 * h1.i, *xj1 = x + 3 * h1.j;
+    const double *xi2 = x + 3 * h2.i, *xj2 = x + 3 * h2.j;
+    const double *xi3 = x + 3 * h3.i, *xj3 = x + 3 * h3.j;
+    const __m256d dx = _mm256_sub_pd(_mm256_set_pd(xi3[0], xi2[0], xi1[0], xi0[0]),
+                                     _mm256_set_pd(xj3[0], xj2[0], xj1[0], xj0[0]));
+    const __m256d dy = _mm256_sub_pd(_mm256_set_pd(xi3[1], xi2[1], xi1[1], xi0[1]),
+                                     _mm256_set_pd(xj3[1], xj2[1], xj1[1], xj0[1]));
+    const __m256d dz = _mm256_sub_pd(_mm256_set_pd(xi3[2], xi2[2], xi1[2], xi0[2]),
+                                     _mm256_set_pd(xj3[2], xj2[2], xj1[2], xj0[2]));
+    const __m256d rsq = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                      _mm256_mul_pd(dz, dz));
+    const __m256d r = _mm256_sqrt_pd(rsq);
+    const __m256d rinv = _mm256_div_pd(_mm256_set1_pd(1.0), r);
+    const __m256d gap =
+        _mm256_sub_pd(r, _mm256_set_pd(h3.radsum, h2.radsum, h1.radsum, h0.radsum));
+    // max(gap, 0) returns its second operand for NaN and +-0: gap > 0 ? gap : 0.0
+    const __m256d y = _mm256_mul_pd(_mm256_max_pd(gap, zero),
+                                    _mm256_set_pd(h3.invlam, h2.invlam, h1.invlam, h0.invlam));
+    const __m256d inrange = _mm256_cmp_pd(y, ylim, _CMP_LT_OQ);
+    const __m256d fc = _mm256_mul_pd(_mm256_set_pd(h3.kr, h2.kr, h1.kr, h0.kr),
+                                     Capillary::exp_neg_core4(_mm256_and_pd(inrange, y)));
+    _mm256_storeu_pd(o.fp + b, _mm256_mul_pd(_mm256_sub_pd(zero, fc), rinv));
+    _mm256_storeu_pd(o.dx + b, dx);
+    _mm256_storeu_pd(o.dy + b, dy);
+    _mm256_storeu_pd(o.dz + b, dz);
+    const __m256d cut = _mm256_set_pd(h3.cutsq, h2.cutsq, h1.cutsq, h0.cutsq);
+    const int ok = _mm256_movemask_pd(_mm256_and_pd(inrange, _mm256_cmp_pd(rsq, cut, _CMP_LE_OQ)));
+    const int yok = _mm256_movemask_pd(inrange);
+    o.kind[b] = block_kind(h0.flags, ok & 1, yok & 1);
+    o.kind[b + 1] = block_kind(h1.flags, ok & 2, yok & 2);
+    o.kind[b + 2] = block_kind(h2.flags, ok & 4, yok & 4);
+    o.kind[b + 3] = block_kind(h3.flags, ok & 8, yok & 8);
+  }
+  block_scalar(hb, b, nb, x, o);
+}
+#endif
 
 /* ----------------------------------------------------------------------
    the capillary force magnitude of a link (>= 0, attractive): the default

@@ -116,6 +116,28 @@ class BridgeLinks : protected Pointers {
   };
   enum { HOT_LATER = 1, HOT_BOTH = 2, HOT_RICHEFEU = 4, HOT_LUB = 8 };
   std::vector<Hot> hot;
+  // the first loop of the pass over a block of links (pass_links): the common bridge of
+  // each from arithmetic alone, and what the second loop does with it (BLOCK_*)
+  static constexpr int BLOCK = 64;
+  enum { BLOCK_FAST = 0, BLOCK_LATER = 1, BLOCK_SLOW = 2 };
+  struct Block {
+    double dx[BLOCK], dy[BLOCK], dz[BLOCK], fp[BLOCK];
+    int kind[BLOCK];
+  };
+  static int block_kind(int flags, int within, int yok)
+  {
+    if ((flags & (HOT_RICHEFEU | HOT_LUB)) != HOT_RICHEFEU || !yok) return BLOCK_SLOW;
+    if (flags & HOT_LATER) return BLOCK_LATER;
+    return within ? BLOCK_FAST : BLOCK_SLOW;
+  }
+  // one function per instruction set, the same bits (chosen once, at construction)
+  using BlockFn = void (*)(const Hot *, int, const double *, Block &);
+  BlockFn block_fn;
+  static void block_scalar(const Hot *, int from, int nb, const double *x, Block &);
+  static void block_sse2(const Hot *, int nb, const double *x, Block &);
+#if defined(CAPILLARY_AVX2)
+  CAPILLARY_TARGET_AVX2 static void block_avx2(const Hot *, int nb, const double *x, Block &);
+#endif
   static Hot hot_of(const Link &l);
   void push_link(const Link &l)
   {

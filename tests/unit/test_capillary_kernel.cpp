@@ -98,6 +98,42 @@ TEST(Kernel, TwoLaneExponentialIsTheScalarOneBitForBit)
 }
 #endif
 
+// the force pass computes four bridges at once with exp_neg_core4 where the processor has
+// AVX2 (chosen at run time): the same bits as the scalar one, lane by lane
+#if defined(CAPILLARY_AVX2)
+CAPILLARY_TARGET_AVX2 static void exp4(const double *in, double *out)
+{
+  _mm256_storeu_pd(out, exp_neg_core4(_mm256_loadu_pd(in)));
+}
+
+TEST(Kernel, FourLaneExponentialIsTheScalarOneBitForBit)
+{
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this processor";
+  int differ = 0;
+  for (int k = 0; k < 400000; k++) {
+    // the whole range below 700, the table's nodes and the points between them, each
+    // value in another lane in turn
+    const double a = 700.0 * std::nextafter(k / 400000.0, 0.0);
+    const double b = (k % 7) * std::log(2.0) / 256.0 + 1e-3 * (k % 1000) / 1000.0;
+    const double c = 700.0 * std::nextafter((400000 - k) / 400000.0, 0.0);
+    const double d = (k % 256) * std::log(2.0) / 256.0;
+    const double in[4] = {a, b, c, d};
+    double out[4];
+    exp4(in, out);
+    for (int l = 0; l < 4; l++)
+      if (out[l] != exp_neg_core(in[l])) differ++;
+  }
+  EXPECT_EQ(differ, 0);
+  const double in[4] = {699.999, 0.0, 1e-300, 350.0};
+  double out[4];
+  exp4(in, out);
+  EXPECT_EQ(out[0], exp_neg(699.999));
+  EXPECT_EQ(out[1], 1.0);    // exp_neg(0) = 1 exactly: the touching bridges' force
+  EXPECT_EQ(out[2], exp_neg(1e-300));
+  EXPECT_EQ(out[3], exp_neg(350.0));
+}
+#endif
+
 TEST(Kernel, RuptureAtTheLianDistance)
 {
   const LiquidCoeff c = water(0.3);
