@@ -9,7 +9,8 @@
    (capillary_kernel.h), made once.  Per step, pass() finds the ruptures and
    the non-finite bridges and applies every other bridge force at once (over
    a 48-byte copy of each link, in blocks whose common bridges are computed
-   two at a time before any force is applied: doc/design.md, step 4);
+   two at a time, or four with AVX2, before any force is applied:
+   doc/design.md, step 4);
    finish() applies the forces that waited for the step's events and drops
    the ruptured links; links whose volume migration changed get new constants
    there.  With 'tally yes' a second instance of the pass keeps each atom's
