@@ -22,6 +22,20 @@
               mindlin           the same with k_t a (Mindlin 1949)
               eta_t = x_gamma,t eta_n
      torque   -(R_i - delta/2) n x F_t on i, -(R_j - delta/2) n x F_t on j
+     rolling  sds  (Luding 2008, Granular Matter 10, 235; the rolling velocity of
+              Wang et al. 2015, Particuology 23, 49, eq. 31):
+                             v_roll = R_eff (w_i - w_j) x n, xi_r += v_roll dt (xi_r
+                             first rotated into the tangent plane, length kept),
+                             F_roll = -k_roll xi_r - gamma_roll v_roll, capped at
+                             mu_roll F_ncrit with xi_r reset to match;
+                             torque R_eff n x F_roll on i, minus on j
+     twisting marshall, sds  (Marshall 2009, J. Comput. Phys. 228, 1541, eqs. 29-34):
+                             Omega_T = (w_i - w_j).n, xi_t += Omega_T dt,
+                             M_t = -k_twist xi_t - gamma_twist Omega_T, capped at
+                             mu_twist F_ncrit with xi_t reset to match; torque M_t n
+                             on i, minus on j.  marshall: k_twist = k_t a^2/2,
+                             gamma_twist = eta_t a^2/2, mu_twist = 2/3 a mu_t (eq. 32,
+                             44); sds: the three given
 
    Results are bit-identical to LAMMPS's GranularModel path of the version the
    kernel was checked against (4 Jul 2026): the floating-point operations are
@@ -50,6 +64,8 @@ namespace Contact {
 enum Normal { HOOKE = 0, HERTZ = 1, DMT = 2, NNORMAL };    // hertz/material = hertz once k is known
 enum Damping { VELOCITY = 0, MASS_VELOCITY = 1, VISCOELASTIC = 2, TSUJI = 3, NDAMPING };
 enum Tangential { LINEAR_NOHISTORY = 0, LINEAR_HISTORY = 1, MINDLIN = 2, NTANGENTIAL };
+enum Rolling { ROLL_NONE = 0, ROLL_SDS = 1, NROLLING };
+enum Twisting { TWIST_NONE = 0, TWIST_MARSHALL = 1, TWIST_SDS = 2, NTWISTING };
 
 // the coefficients of one type pair, as LAMMPS holds them after mixing
 struct ContactCoeffs {
@@ -59,9 +75,13 @@ struct ContactCoeffs {
   double kt = 0.0;          // tangential stiffness (mindlin: times a)
   double xt = 0.0;          // tangential damping over normal damping
   double mu = 0.0;          // friction coefficient
+  double kroll = 0.0, gamroll = 0.0, muroll = 0.0;       // rolling sds
+  double ktwist = 0.0, gamtwist = 0.0, mutwist = 0.0;    // twisting sds
   int limit_damping = 0;    // no attractive normal force from the damping
   int history_index = 0;    // first history value of the tangential model
-};
+  int rolling_index = 0;    // ... of the rolling model (LAMMPS's layout)
+  int twisting_index = 0;   // ... of the twisting model
+};    // doubles, then an even number of ints: no padding (compared with memcmp)
 
 // the geometry and kinematics of a touching pair
 struct PairIn {
@@ -87,21 +107,23 @@ inline void rotate_rescale(double *v, const double *n)
 }
 
 // the same, not inlined: its address for a per-type-pair table
-template <int N, int D, int T>
+template <int N, int D, int T, int R, int W>
 void contact_call(const ContactCoeffs &c, double dt, bool update, const PairIn &p,
                   double *history, PairOut &out);
 
 // one touching pair (r < R_i + R_j); history: the pair's history values (null without
-// tangential history), update: advance the history (false in a run's set-up, as LAMMPS)
-template <int N, int D, int T>
+// tangential history), update: advance the history (false in a run's set-up, as LAMMPS);
+// R, W: rolling and twisting models (none: no code)
+template <int N, int D, int T, int R, int W>
 CAPILLARY_INLINE void contact(const ContactCoeffs &c, double dt, bool update, const PairIn &p,
                     double *history, PairOut &out)
 {
   constexpr double EPS_FRAME = 1e-10;    // frame rotation threshold, as LAMMPS's
   const double *dx = p.dx;
   // R_eff = R_i R_j / (R_i + R_j), for the contact radius and the pull-off force only
-  constexpr bool need_a = (N != HOOKE) || (D == VISCOELASTIC) || (T == MINDLIN);
-  const double reff = (need_a || N == DMT) ? p.radi * p.radj / p.radsum : 0.0;
+  constexpr bool need_a =
+      (N != HOOKE) || (D == VISCOELASTIC) || (T == MINDLIN) || (W == TWIST_MARSHALL);
+  const double reff = (need_a || N == DMT || R != ROLL_NONE) ? p.radi * p.radj / p.radsum : 0.0;
   const double r = std::sqrt(p.rsq);
   const double rinv = 1.0 / r;
   const double delta = p.radsum - r;
@@ -194,13 +216,89 @@ CAPILLARY_INLINE void contact(const ContactCoeffs &c, double dt, bool update, co
     out.ti[k] = t[k] * li;
     out.tj[k] = t[k] * lj;
   }
+
+  if constexpr (R != ROLL_NONE || W != TWIST_NONE) {
+    double relrot[3];    // w_i - w_j
+    for (int k = 0; k < 3; k++) relrot[k] = p.omegai[k] - p.omegaj[k];
+    if constexpr (R == ROLL_SDS) {
+      double vrl[3], hr[3], fr[3];
+      vrl[0] = reff * (relrot[1] * nx[2] - relrot[2] * nx[1]);
+      vrl[1] = reff * (relrot[2] * nx[0] - relrot[0] * nx[2]);
+      vrl[2] = reff * (relrot[0] * nx[1] - relrot[1] * nx[0]);
+      double *hroll = history + c.rolling_index;
+      for (int k = 0; k < 3; k++) hr[k] = hroll[k];
+      const double frcrit = c.muroll * fncrit;
+      if (update) {
+        const double along = hr[0] * nx[0] + hr[1] * nx[1] + hr[2] * nx[2];
+        if (std::fabs(along) * c.kroll > EPS_FRAME * frcrit) rotate_rescale(hr, nx);
+        for (int k = 0; k < 3; k++) hr[k] = hr[k] + dt * vrl[k];
+      }
+      for (int k = 0; k < 3; k++) fr[k] = -c.kroll * hr[k] + -c.gamroll * vrl[k];
+      const double magfr = std::sqrt(fr[0] * fr[0] + fr[1] * fr[1] + fr[2] * fr[2]);
+      if (magfr > frcrit) {
+        const double rollmag = std::sqrt(hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2]);
+        if (rollmag != 0.0) {
+          // Coulomb cap: the rolling spring stretched back to the capped resistance
+          const double kinv = 1.0 / c.kroll;
+          const double finv = 1.0 / magfr;
+          const double sh = -frcrit * kinv * finv;
+          const double sv = -c.gamroll * kinv;
+          for (int k = 0; k < 3; k++) hr[k] = sh * fr[k] + sv * vrl[k];
+          const double sf = frcrit * finv;
+          for (int k = 0; k < 3; k++) fr[k] *= sf;
+        } else {
+          fr[0] = fr[1] = fr[2] = 0.0;
+        }
+      }
+      // the history is kept only when it advances (not in a run's set-up)
+      if (update)
+        for (int k = 0; k < 3; k++) hroll[k] = hr[k];
+      double tr[3];    // R_eff n x F_roll
+      tr[0] = reff * (nx[1] * fr[2] - nx[2] * fr[1]);
+      tr[1] = reff * (nx[2] * fr[0] - nx[0] * fr[2]);
+      tr[2] = reff * (nx[0] * fr[1] - nx[1] * fr[0]);
+      for (int k = 0; k < 3; k++) {
+        out.ti[k] = out.ti[k] + tr[k];
+        out.tj[k] = out.tj[k] - tr[k];
+      }
+    }
+    if constexpr (W != TWIST_NONE) {
+      const double magtwist = relrot[0] * nx[0] + relrot[1] * nx[1] + relrot[2] * nx[2];
+      double kw, gw, muw;
+      if constexpr (W == TWIST_MARSHALL) {
+        // Marshall (2009) eq. 32: from the tangential spring, damper and friction
+        constexpr double TWOTHIRDS = 2.0 / 3.0;
+        kw = 0.5 * c.kt * a * a;
+        gw = 0.5 * damp_t * a * a;
+        muw = TWOTHIRDS * c.mu * a;
+      } else {
+        kw = c.ktwist;
+        gw = c.gamtwist;
+        muw = c.mutwist;
+      }
+      double *ht = history + c.twisting_index;
+      if (update) ht[0] += magtwist * dt;
+      double mt = -kw * ht[0] - gw * magtwist;
+      const double sign = (double) ((magtwist > 0) - (magtwist < 0));
+      const double mtcrit = muw * fncrit;
+      if (std::fabs(mt) > mtcrit) {
+        ht[0] = (mtcrit * sign - gw * magtwist) / kw;
+        mt = -mtcrit * sign;
+      }
+      for (int k = 0; k < 3; k++) {
+        const double tw = mt * nx[k];
+        out.ti[k] = out.ti[k] + tw;
+        out.tj[k] = out.tj[k] - tw;
+      }
+    }
+  }
 }
 
-template <int N, int D, int T>
+template <int N, int D, int T, int R, int W>
 void contact_call(const ContactCoeffs &c, double dt, bool update, const PairIn &p,
                   double *history, PairOut &out)
 {
-  contact<N, D, T>(c, dt, update, p, history, out);
+  contact<N, D, T, R, W>(c, dt, update, p, history, out);
 }
 
 }    // namespace Contact

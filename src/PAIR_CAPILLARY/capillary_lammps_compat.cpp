@@ -67,11 +67,21 @@ KernelChoice contact_kernel(LAMMPS_NS::PairGranular *p, int i, int j, int num_ve
   if (!m->normal_model || !m->damping_model || !m->tangential_model) return kc;
   const std::string &nn = m->normal_model->name, &dn = m->damping_model->name,
                     &tn = m->tangential_model->name;
+  const std::string rn = m->rolling_model ? m->rolling_model->name : "none",
+                    wn = m->twisting_model ? m->twisting_model->name : "none";
   kc.name = nn + "/" + dn + "/" + tn;
+  if (rn != "none") kc.name += " rolling " + rn;
+  if (wn != "none") kc.name += " twisting " + wn;
   auto none = [](GranSubMod *s) { return !s || s->name == "none"; };
-  if (!none(m->rolling_model)) kc.why = "rolling " + m->rolling_model->name;
-  else if (!none(m->twisting_model)) kc.why = "twisting " + m->twisting_model->name;
-  else if (!none(m->heat_model)) kc.why = "heat " + m->heat_model->name;
+  if (rn == "none") kc.rolling = ROLL_NONE;
+  else if (rn == "sds") kc.rolling = ROLL_SDS;
+  else kc.why = "rolling " + rn;
+  if (wn == "none") kc.twisting = TWIST_NONE;
+  else if (wn == "marshall") kc.twisting = TWIST_MARSHALL;
+  else if (wn == "sds") kc.twisting = TWIST_SDS;
+  else if (kc.why.empty()) kc.why = "twisting " + wn;
+  if (!kc.why.empty()) return kc;
+  if (!none(m->heat_model)) kc.why = "heat " + m->heat_model->name;
   else if (m->synchronized_verlet) kc.why = "synchronized_verlet";
   else if (m->contact_type != PAIR) kc.why = "not a pair contact";
   if (!kc.why.empty()) return kc;
@@ -112,6 +122,21 @@ KernelChoice contact_kernel(LAMMPS_NS::PairGranular *p, int i, int j, int num_ve
   m->vnnr = -1.0;
   c.damp = m->damping_model->calculate_forces();
   c.kt = m->tangential_model->get_k();
+  if (rn == "sds") {
+    // coefficients in the order of the docs (k, gamma, mu), as the model keeps them
+    const double *rc = m->rolling_model->coeffs;
+    c.kroll = rc[0];
+    c.gamroll = rc[1];
+    c.muroll = rc[2];
+    c.rolling_index = m->rolling_model->history_index;
+  }
+  if (wn == "sds") {
+    const double *wc = m->twisting_model->coeffs;
+    c.ktwist = wc[0];
+    c.gamtwist = wc[1];
+    c.mutwist = wc[2];
+  }
+  if (wn != "none") c.twisting_index = m->twisting_model->history_index;
   const double *tc = m->tangential_model->coeffs;
   c.xt = kc.tangential == LINEAR_NOHISTORY ? tc[0] : tc[1];    // coefficient order of the docs
   c.mu = m->tangential_model->get_mu();
@@ -120,6 +145,48 @@ KernelChoice contact_kernel(LAMMPS_NS::PairGranular *p, int i, int j, int num_ve
   kc.dt = m->dt;
   kc.covered = true;
   return kc;
+}
+
+void *granular_model(LAMMPS_NS::PairGranular *p, int itype, int jtype)
+{
+  if (!p->types_indices || !p->models_list) return nullptr;
+  const int idx = p->types_indices[itype][jtype];
+  if (idx < 0 || idx >= p->nmodels) return nullptr;
+  return p->models_list[idx];
+}
+
+void granular_history_update(LAMMPS_NS::PairGranular *p, int update)
+{
+  for (int n = 0; n < p->nmodels; n++) p->models_list[n]->history_update = update;
+}
+
+bool granular_model_pair(void *model, const ModelPairIn &in, int touch, double *history,
+                         Capillary::Contact::PairOut &out)
+{
+  auto *m = static_cast<LAMMPS_NS::Granular_NS::GranularModel *>(model);
+  m->xi = in.xi;
+  m->xj = in.xj;
+  m->radi = in.radi;
+  m->radj = in.radj;
+  m->i = in.i;
+  m->j = in.j;
+  m->itype = in.itype;
+  m->jtype = in.jtype;
+  if (touch >= 0) m->touch = touch;
+  if (!m->check_contact()) return false;
+  m->meff = in.meff;
+  m->vi = in.vi;
+  m->vj = in.vj;
+  m->omegai = in.omegai;
+  m->omegaj = in.omegaj;
+  if (history) m->history = history;
+  m->calculate_forces();
+  for (int k = 0; k < 3; k++) {
+    out.f[k] = m->forces[k];
+    out.ti[k] = m->torquesi[k];
+    out.tj[k] = m->torquesj[k];
+  }
+  return true;
 }
 #else
 // 29Sep2021 keeps the parsed model in private members of PairGranular.  An
@@ -173,6 +240,20 @@ KernelChoice contact_kernel(LAMMPS_NS::PairGranular *, int, int, int)
   KernelChoice kc;
   kc.why = "LAMMPS 29 Sep 2021 (the kernel follows 4 Jul 2026's sub-models)";
   return kc;
+}
+
+// no GranularModel in 2021: the kernel's loop never runs there
+void *granular_model(LAMMPS_NS::PairGranular *, int, int)
+{
+  return nullptr;
+}
+
+void granular_history_update(LAMMPS_NS::PairGranular *, int) {}
+
+bool granular_model_pair(void *, const ModelPairIn &, int, double *,
+                         Capillary::Contact::PairOut &)
+{
+  return false;
 }
 #endif
 

@@ -28,6 +28,10 @@
                                 (capillary_contact.h) and its coefficients,
                                 read from the GranularModel objects of 2026;
                                 none in 2021 (LAMMPS's path)
+     granular_model_pair(...)   one neighbour pair through LAMMPS's own
+                                GranularModel, for the type pairs the kernel
+                                does not cover, in the kernel's loop (2023 on;
+                                never called on 2021, where the kernel is off)
 ------------------------------------------------------------------------- */
 
 #ifndef CAPILLARY_LAMMPS_COMPAT_H
@@ -156,7 +160,8 @@ Contact granular_contact(LAMMPS_NS::PairGranular *p, int i, int j);
 // checked operation by operation against the kernel are listed in doc/speed-accuracy.md.
 struct KernelChoice {
   bool covered = false;
-  int normal = 0, damping = 0, tangential = 0;    // Capillary::Contact enums
+  // sub-models, as Capillary::Contact enums
+  int normal = 0, damping = 0, tangential = 0, rolling = 0, twisting = 0;
   Capillary::Contact::ContactCoeffs coeffs;
   double dt = 0.0;            // the time step the model holds
   std::string name;           // sub-model names, e.g. hooke/mass_velocity/linear_history
@@ -168,6 +173,23 @@ KernelChoice contact_kernel(LAMMPS_NS::PairGranular *p, int i, int j, int num_ve
 int granular_size_history(LAMMPS_NS::PairGranular *p);
 // the LAMMPS version whose sub-models the kernel follows, as LAMMPS::num_ver
 constexpr int KERNEL_NUM_VER = 20260704;
+
+// LAMMPS's contact of one neighbour pair, for a type pair the kernel does not cover:
+// the calls PairGranular::compute() makes on the type pair's GranularModel (its public
+// members and check_contact(), calculate_forces()), so the same sub-model code runs on
+// the same data.  model: granular_model(p, itype, jtype), an opaque GranularModel.
+struct ModelPairIn {
+  double *xi, *xj, *vi, *vj, *omegai, *omegaj;
+  double radi, radj, meff;
+  int i, j, itype, jtype;
+};
+void *granular_model(LAMMPS_NS::PairGranular *p, int itype, int jtype);
+// every model advances its history, or not (a run's set-up), as PairGranular::compute()
+void granular_history_update(LAMMPS_NS::PairGranular *p, int update);
+// touch: the pair's touch flag, -1 without history; history: the pair's values.
+// false: not in contact (nothing computed); true: forces and torques in out
+bool granular_model_pair(void *model, const ModelPairIn &in, int touch, double *history,
+                         Capillary::Contact::PairOut &out);
 
 // the group of 'comm_modify group' (0: all), which Comm keeps protected in every
 // version: read through a member pointer taken in a derived class (never made), the

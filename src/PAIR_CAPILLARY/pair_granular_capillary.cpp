@@ -248,29 +248,52 @@ double PairGranularCapillary::memory_usage()
 /* ----------------------------------------------------------------------
    the compiled contact kernel (issue 32, doc/speed-accuracy.md)
 
-   Chosen at the first compute() after each init (every type pair, mixed ones
-   too, is then initialised): one templated loop when a single kernel covers
-   every type pair; one call through a per-type-pair function pointer for
-   each pair when several do (the order of the pairs, hence of the force sums,
-   stays LAMMPS's); LAMMPS's own compute() when any type pair is not covered,
-   with 'kernel lammps', with a rigid-body fix (its body masses), or on a LAMMPS
-   version the kernel does not follow.  Cost: that of LAMMPS's loop, O(pairs of
-   the neighbour list), with no virtual call per pair.
+   Chosen per type pair at the first compute() after each init (every type
+   pair, mixed ones too, is then initialised): one templated loop when a
+   single kernel covers every type pair; when several kernels do, or some type
+   pairs are not covered, one loop that calls each covered type pair's kernel
+   through a per-type-pair function pointer and each other type pair's own
+   LAMMPS GranularModel (its public per-pair calls), the pairs in LAMMPS's
+   order (so the force sums are LAMMPS's); LAMMPS's own compute() when no type
+   pair is covered, with 'kernel lammps', with a rigid-body fix (its body
+   masses) or a heat model, or on a LAMMPS version the kernel does not follow.
+   Cost: that of LAMMPS's loop, O(pairs of the neighbour list), with no
+   virtual call per pair of a covered type pair.
 ------------------------------------------------------------------------- */
 
 using Capillary::Contact::ContactCoeffs;
 using Capillary::Contact::PairIn;
 using Capillary::Contact::PairOut;
 
+namespace {
+using namespace Capillary::Contact;
+constexpr int NKERNELS = NNORMAL * NDAMPING * NTANGENTIAL * NROLLING * NTWISTING;
+constexpr int kernel_index(int n, int d, int t, int r, int w)
+{
+  return (((n * NDAMPING + d) * NTANGENTIAL + t) * NROLLING + r) * NTWISTING + w;
+}
+}    // namespace
+
 template <int K>
 std::pair<PairGranularCapillary::KernelLoopFn, PairGranularCapillary::KernelPairFn>
 PairGranularCapillary::kernel_at(int k)
 {
   using namespace Capillary::Contact;
-  constexpr int N = K / (NDAMPING * NTANGENTIAL), D = (K / NTANGENTIAL) % NDAMPING,
-                T = K % NTANGENTIAL;
-  if (k == K) return {&PairGranularCapillary::kernel_uniform<N, D, T>, &contact_call<N, D, T>};
-  if constexpr (K + 1 < NNORMAL * NDAMPING * NTANGENTIAL) return kernel_at<K + 1>(k);
+  constexpr int W = K % NTWISTING, R = (K / NTWISTING) % NROLLING,
+                T = (K / (NTWISTING * NROLLING)) % NTANGENTIAL,
+                D = (K / (NTWISTING * NROLLING * NTANGENTIAL)) % NDAMPING,
+                N = K / (NTWISTING * NROLLING * NTANGENTIAL * NDAMPING);
+  static_assert(kernel_index(N, D, T, R, W) == K, "kernel index");
+  if (k == K) {
+    // compile time and size: a loop of its own for each combination without rolling and
+    // twisting, and for those with them and a tangential history; the others (rolling or
+    // twisting with linear_nohistory) call their kernel through kernel_mixed's pointer
+    KernelLoopFn loop = nullptr;
+    if constexpr ((R == ROLL_NONE && W == TWIST_NONE) || T != LINEAR_NOHISTORY)
+      loop = &PairGranularCapillary::kernel_uniform<N, D, T, R, W>;
+    return {loop, &contact_call<N, D, T, R, W>};
+  }
+  if constexpr (K + 1 < NKERNELS) return kernel_at<K + 1>(k);
   else return {nullptr, nullptr};
 }
 
@@ -282,19 +305,29 @@ void PairGranularCapillary::choose_kernels()
   const int nt = atom->ntypes, nt1 = nt + 1;
   kcoeffs.assign((size_t) nt1 * nt1, ContactCoeffs());
   kpair.assign((size_t) nt1 * nt1, nullptr);
+  kmodel.assign((size_t) nt1 * nt1, nullptr);
   std::string why, table;
-  int first = -1;
+  int first = -1, ncovered = 0, nlammps = 0;
   bool uniform = true;
   double dt0 = 0.0;
   for (int i = 1; i <= nt && why.empty(); i++)
     for (int j = i; j <= nt && why.empty(); j++) {
       CapillaryCompat::KernelChoice kc = CapillaryCompat::contact_kernel(this, i, j, lmp->num_ver);
-      if (!kc.covered) {
-        if (kc.name.empty()) why = kc.why;    // not a sub-model: the LAMMPS version
-        else why = fmt::format("type pair {} {} {}: {} not in the kernel", i, j, kc.name, kc.why);
+      if (kc.name.empty()) {    // not a sub-model: the LAMMPS version, or no model
+        why = kc.why.empty() ? "no contact model read" : kc.why;
         break;
       }
-      const int k = (kc.normal * NDAMPING + kc.damping) * NTANGENTIAL + kc.tangential;
+      if (!kc.covered) {
+        // this type pair through its own GranularModel
+        nlammps++;
+        kmodel[(size_t) i * nt1 + j] = kmodel[(size_t) j * nt1 + i] =
+            CapillaryCompat::granular_model(this, i, j);
+        table += fmt::format("  {} {}: LAMMPS's GranularModel ({}: {} not in the kernel)\n",
+                             i, j, kc.name, kc.why);
+        continue;
+      }
+      ncovered++;
+      const int k = kernel_index(kc.normal, kc.damping, kc.tangential, kc.rolling, kc.twisting);
       if (first < 0) {
         first = k;
         dt0 = kc.dt;
@@ -303,14 +336,18 @@ void PairGranularCapillary::choose_kernels()
       if (kc.dt != dt0) why = "time steps differ between type pairs";
       kcoeffs[(size_t) i * nt1 + j] = kcoeffs[(size_t) j * nt1 + i] = kc.coeffs;
       kpair[(size_t) i * nt1 + j] = kpair[(size_t) j * nt1 + i] = kernel_at<0>(k).second;
-      table += fmt::format("  {} {}: {}\n", i, j, kc.name);
+      table += fmt::format("  {} {}: kernel {}\n", i, j, kc.name);
     }
   if (kernel_lammps) why = "kernel lammps";
   else if (fix_rigid) why = "a rigid-body fix (body masses)";
-  if (why.empty() && first >= 0) {
+  else if (heat_flag) why = "a heat model";
+  else if (why.empty() && ncovered == 0) why = "no type pair in the kernel";
+  if (why.empty()) {
     kdt = dt0;
     ksize_history = use_history ? CapillaryCompat::granular_size_history(this) : 0;
-    kernel_loop = uniform ? kernel_at<0>(first).first : &PairGranularCapillary::kernel_mixed;
+    if (nlammps) kernel_loop = &PairGranularCapillary::kernel_mixed<true>;
+    else if (uniform && kernel_at<0>(first).first) kernel_loop = kernel_at<0>(first).first;
+    else kernel_loop = &PairGranularCapillary::kernel_mixed<false>;
     kone = true;
     for (int i = 1; i <= nt; i++)
       for (int j = 1; j <= nt; j++)
@@ -318,23 +355,30 @@ void PairGranularCapillary::choose_kernels()
           kone = false;
   }
   if (comm->me == 0) {
-    if (kernel_loop)
+    if (kernel_loop && nlammps)
+      utils::logmesg(lmp, "pair granular/capillary: compiled contact kernel for {} type "
+                     "pair(s), LAMMPS's GranularModel for {}, in one pass:\n{}", ncovered,
+                     nlammps, table);
+    else if (kernel_loop)
       utils::logmesg(lmp, "pair granular/capillary: compiled contact kernel ({}) for every "
                      "type pair:\n{}", uniform ? "one combination" : "several combinations",
                      table);
     else
       utils::logmesg(lmp, "pair granular/capillary: LAMMPS's GranularModel path for every "
-                     "type pair ({})\n", why);
+                     "type pair ({})\n{}", why, ncovered == 0 ? table : std::string());
   }
 }
 
 // one pass over the neighbour list, history kept as PairGranular::compute() keeps it
 // (touch flags and values of every listed pair at every step, zeroed when apart);
-// eval(itype, jtype, in, history, update, out) is the contact of one touching pair
-template <class Eval> void PairGranularCapillary::kernel_pass(int eflag, int vflag, Eval eval)
+// eval(itype, jtype, in, history, update, out) is the contact of one touching pair of a
+// covered type pair; LMP: some type pairs take their LAMMPS GranularModel (kmodel)
+template <bool LMP, class Eval>
+void PairGranularCapillary::kernel_pass(int eflag, int vflag, Eval eval)
 {
   ev_init(eflag, vflag);
   const bool update_history = update->setupflag == 0;
+  if (LMP) CapillaryCompat::granular_history_update(this, update_history);
   const int *const type = atom->type;
   double **const x = atom->x;
   double **const v = atom->v;
@@ -357,6 +401,8 @@ template <class Eval> void PairGranularCapillary::kernel_pass(int eflag, int vfl
   int **const firsttouch = hist ? fix_history->firstflag : nullptr;
   double **const firsthistory = hist ? fix_history->firstvalue : nullptr;
   const int nh = ksize_history;
+  void *const *const lmodel = LMP ? kmodel.data() : nullptr;
+  const int nt1 = atom->ntypes + 1;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -383,31 +429,54 @@ template <class Eval> void PairGranularCapillary::kernel_pass(int eflag, int vfl
       const double factor_lj = plain ? 1.0 : special_lj[sbmask(j)];
       j &= NEIGHMASK;
       if (factor_lj == 0) continue;
-      const double *const xj = x[j];
-      double dx[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      const double rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-      const double radj = radius[j];
-      const double radsum = radi + radj;
-      if (!(rsq < radsum * radsum)) {
-        if (hist) {
-          touch[jj] = 0;
-          double *h = &allhistory[nh * jj];
-          if (nh == 3) h[0] = h[1] = h[2] = 0.0;    // the tangential history alone
-          else
-            for (int k = 0; k < nh; k++) h[k] = 0.0;
-        }
-        continue;
-      }
-      if (hist) touch[jj] = 1;
-      // effective mass; a frozen atom's partner moves alone
-      const double mj = rmass[j];
-      double meff = mi * mj / (mi + mj);
-      if (ifrozen) meff = mj;
-      if (mask[j] & frozen_bit) meff = mi;
-      const PairIn in{dx, rsq, radi, radj, radsum, meff, vi, v[j], wi, omega[j]};
-      double *const h = hist ? &allhistory[nh * jj] : nullptr;
       PairOut o;
-      eval(itype, type[j], in, h, update_history, o);
+      double dx[3];
+      if (LMP && lmodel[itype * nt1 + type[j]]) {
+        // a type pair the kernel does not cover: LAMMPS's own model, its own contact test
+        // (a cohesive model touches beyond overlap)
+        const double mj = rmass[j];
+        double meff = mi * mj / (mi + mj);
+        if (ifrozen) meff = mj;
+        if (mask[j] & frozen_bit) meff = mi;
+        const CapillaryCompat::ModelPairIn in{x[i], x[j], v[i], v[j], omega[i], omega[j],
+                                              radi, radius[j], meff, i, j, itype, type[j]};
+        double *const h = hist ? &allhistory[nh * jj] : nullptr;
+        if (!CapillaryCompat::granular_model_pair(lmodel[itype * nt1 + type[j]], in,
+                                                  hist ? touch[jj] : -1, h, o)) {
+          if (hist) {
+            touch[jj] = 0;
+            for (int k = 0; k < nh; k++) h[k] = 0.0;
+          }
+          continue;
+        }
+        if (hist) touch[jj] = 1;
+        for (int k = 0; k < 3; k++) dx[k] = x[i][k] - x[j][k];
+      } else {
+        const double *const xj = x[j];
+        for (int k = 0; k < 3; k++) dx[k] = xi[k] - xj[k];
+        const double rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+        const double radj = radius[j];
+        const double radsum = radi + radj;
+        if (!(rsq < radsum * radsum)) {
+          if (hist) {
+            touch[jj] = 0;
+            double *h = &allhistory[nh * jj];
+            if (nh == 3) h[0] = h[1] = h[2] = 0.0;    // the tangential history alone
+            else
+              for (int k = 0; k < nh; k++) h[k] = 0.0;
+          }
+          continue;
+        }
+        if (hist) touch[jj] = 1;
+        // effective mass; a frozen atom's partner moves alone
+        const double mj = rmass[j];
+        double meff = mi * mj / (mi + mj);
+        if (ifrozen) meff = mj;
+        if (mask[j] & frozen_bit) meff = mi;
+        const PairIn in{dx, rsq, radi, radj, radsum, meff, vi, v[j], wi, omega[j]};
+        double *const h = hist ? &allhistory[nh * jj] : nullptr;
+        eval(itype, type[j], in, h, update_history, o);
+      }
       if (!plain)
         for (int k = 0; k < 3; k++) {
           o.f[k] *= factor_lj;
@@ -436,37 +505,44 @@ template <class Eval> void PairGranularCapillary::kernel_pass(int eflag, int vfl
 
 // one kernel for every type pair: the contact inlined in the loop; with one set of
 // coefficients for all type pairs (pair_coeff * *) the loop reads no types
-template <int N, int D, int T> void PairGranularCapillary::kernel_uniform(int eflag, int vflag)
+template <int N, int D, int T, int R, int W>
+void PairGranularCapillary::kernel_uniform(int eflag, int vflag)
 {
   const ContactCoeffs *const kc = kcoeffs.data();
   const int nt1 = atom->ntypes + 1;
   const double dt = kdt;
-  if (kone) {
-    const ContactCoeffs c = kc[nt1 + 1];
-    kernel_pass(eflag, vflag,
-                [c, dt](int, int, const PairIn &in, double *h, bool up,
-                        PairOut &o) CAPILLARY_INLINE_LAMBDA {
-                  Capillary::Contact::contact<N, D, T>(c, dt, up, in, h, o);
-                });
-  } else {
-    kernel_pass(eflag, vflag,
-                [kc, nt1, dt](int it, int jt, const PairIn &in, double *h, bool up,
-                              PairOut &o) CAPILLARY_INLINE_LAMBDA {
-                  Capillary::Contact::contact<N, D, T>(kc[it * nt1 + jt], dt, up, in, h, o);
-                });
+  // one set of coefficients for all: a loop of its own, for the combinations without
+  // rolling and twisting only (compile time)
+  if constexpr (R == Capillary::Contact::ROLL_NONE && W == Capillary::Contact::TWIST_NONE) {
+    if (kone) {
+      const ContactCoeffs c = kc[nt1 + 1];
+      kernel_pass<false>(eflag, vflag,
+                         [c, dt](int, int, const PairIn &in, double *h, bool up,
+                                 PairOut &o) CAPILLARY_INLINE_LAMBDA {
+                           Capillary::Contact::contact<N, D, T, R, W>(c, dt, up, in, h, o);
+                         });
+      return;
+    }
   }
+  kernel_pass<false>(eflag, vflag,
+                     [kc, nt1, dt](int it, int jt, const PairIn &in, double *h, bool up,
+                                   PairOut &o) CAPILLARY_INLINE_LAMBDA {
+                       Capillary::Contact::contact<N, D, T, R, W>(kc[it * nt1 + jt], dt, up,
+                                                                  in, h, o);
+                     });
 }
 
-// several kernels: the type pair's through its function pointer
-void PairGranularCapillary::kernel_mixed(int eflag, int vflag)
+// several kernels, or some type pairs through LAMMPS (LMP): the type pair's kernel
+// through its function pointer
+template <bool LMP> void PairGranularCapillary::kernel_mixed(int eflag, int vflag)
 {
   const ContactCoeffs *const kc = kcoeffs.data();
   const KernelPairFn *const fn = kpair.data();
   const int nt1 = atom->ntypes + 1;
   const double dt = kdt;
-  kernel_pass(eflag, vflag,
-              [kc, fn, nt1, dt](int it, int jt, const PairIn &in, double *h, bool up,
-                                PairOut &o) CAPILLARY_INLINE_LAMBDA {
-                fn[it * nt1 + jt](kc[it * nt1 + jt], dt, up, in, h, o);
-              });
+  kernel_pass<LMP>(eflag, vflag,
+                   [kc, fn, nt1, dt](int it, int jt, const PairIn &in, double *h, bool up,
+                                     PairOut &o) CAPILLARY_INLINE_LAMBDA {
+                     fn[it * nt1 + jt](kc[it * nt1 + jt], dt, up, in, h, o);
+                   });
 }

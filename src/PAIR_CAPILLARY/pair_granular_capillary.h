@@ -63,13 +63,14 @@ class PairGranularCapillary : public PairGranular, public CapillaryPair {
   KernelLoopFn kernel_loop;                               // null: LAMMPS's path
   std::vector<Capillary::Contact::ContactCoeffs> kcoeffs;    // [itype * (ntypes+1) + jtype]
   std::vector<KernelPairFn> kpair;                        // likewise, for mixed kernels
+  std::vector<void *> kmodel;      // likewise: LAMMPS's model where the kernel is null
   bool kone;               // one set of coefficients for every type pair
   double kdt;
   int ksize_history;
   void choose_kernels();
-  template <class Eval> void kernel_pass(int, int, Eval);
-  template <int N, int D, int T> void kernel_uniform(int, int);
-  void kernel_mixed(int, int);
+  template <bool LMP, class Eval> void kernel_pass(int, int, Eval);
+  template <int N, int D, int T, int R, int W> void kernel_uniform(int, int);
+  template <bool LMP> void kernel_mixed(int, int);
   template <int K> static std::pair<KernelLoopFn, KernelPairFn> kernel_at(int);
 };
 

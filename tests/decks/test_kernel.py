@@ -26,11 +26,46 @@ COVERED = {
     "dmt_massvel_mindlin": "dmt 1e6 30 0.3 20 damping mass_velocity tangential mindlin NULL 0.5 0.5",
     "dmt_visco_linhist": "dmt 1e6 0.3 0.3 20 damping viscoelastic tangential linear_history 100000 0.5 0.5",
 }
+# rolling sds and twisting marshall / sds on top of them (the rolling friction 0.1 and
+# twisting friction 0.05 are small enough that both springs slip at some contacts)
+ROLL = " rolling sds 20000 50 0.1"
+TWIST_SDS = " twisting sds 2000 5 0.05"
+TWIST_M = " twisting marshall"
+ROLLTWIST = {
+    "hooke_massvel_linhist_roll": COVERED["hooke_massvel_linhist"] + ROLL,
+    "hooke_massvel_linhist_twmarshall": COVERED["hooke_massvel_linhist"] + TWIST_M,
+    "hooke_massvel_linhist_twsds": COVERED["hooke_massvel_linhist"] + TWIST_SDS,
+    "hooke_massvel_linhist_roll_twsds": COVERED["hooke_massvel_linhist"] + ROLL + TWIST_SDS,
+    "hooke_visco_mindlin_roll_twmarshall": COVERED["hooke_visco_mindlin"] + ROLL + TWIST_M,
+    # (not marshall: linear_nohistory has no tangential stiffness for its twisting spring)
+    "hooke_vel_nohist_roll_twsds": COVERED["hooke_vel_nohist"] + ROLL + TWIST_SDS,
+    "hooke_vel_linhist_limit_roll_twsds": COVERED["hooke_vel_linhist_limit"] + ROLL + TWIST_SDS,
+    "hertzmat_visco_mindlin_roll": COVERED["hertzmat_visco_mindlin"] + ROLL,
+    "hertzmat_visco_mindlin_twmarshall": COVERED["hertzmat_visco_mindlin"] + TWIST_M,
+    "hertzmat_visco_mindlin_twsds": COVERED["hertzmat_visco_mindlin"] + TWIST_SDS,
+    "hertzmat_visco_mindlin_roll_twmarshall": COVERED["hertzmat_visco_mindlin"] + ROLL + TWIST_M,
+    "hertzmat_tsuji_linhist_roll_twsds": COVERED["hertzmat_tsuji_linhist"] + ROLL + TWIST_SDS,
+    "dmt_massvel_mindlin_roll_twsds": COVERED["dmt_massvel_mindlin"] + ROLL + TWIST_SDS,
+}
 # one type pair per kernel: 1-1, 2-2 and 1-2 each with another combination
 MIXED = [
     "1 1 hooke 200000 50 damping mass_velocity tangential linear_history 57142.857 0 0.5",
     "2 2 hertz/material 1e6 0.3 0.3 damping viscoelastic tangential mindlin NULL 1.0 0.5",
     "1 2 hooke 150000 20 damping velocity tangential linear_history 40000 0.5 0.5",
+]
+# covered and uncovered type pairs in one deck: 1-1 and 1-2 by two kernels, 2-2 (wet)
+# by LAMMPS's model (mindlin_rescale: 4 history values, against 3 + 3 + 3 for the
+# others, so the layout of the history is LAMMPS's mixed one)
+MIXED_LMP = [
+    "1 1 " + COVERED["hooke_massvel_linhist"] + ROLL + TWIST_M,
+    "2 2 hertz/material 1e6 0.3 0.3 damping viscoelastic tangential mindlin_rescale NULL 1.0 0.5",
+    "1 2 hooke 150000 20 damping velocity tangential linear_history 40000 0.5 0.5" + TWIST_SDS,
+]
+# a cohesive model beyond contact (jkr, LAMMPS's) for 1-2 between two kernels
+MIXED_JKR = [
+    "1 1 " + COVERED["hooke_massvel_linhist"],
+    "2 2 hertz/material 1e6 0.3 0.3 damping viscoelastic tangential mindlin NULL 1.0 0.5" + ROLL,
+    "1 2 jkr 1e6 50 0.3 2 damping viscoelastic tangential mindlin NULL 1.0 0.5",
 ]
 # hertz/material of two materials: the 1-2 pair from LAMMPS's mixing
 MIXING = [
@@ -39,7 +74,7 @@ MIXING = [
 ]
 # combinations left to LAMMPS's path
 UNCOVERED = {
-    "rolling_sds": COVERED["hooke_massvel_linhist"] + " rolling sds 20000 50 0.1",
+    "mindlin_rescale_rolling": "hertz/material 1e6 0.3 0.3 damping viscoelastic tangential mindlin_rescale NULL 1.0 0.5" + ROLL,
     "mindlin_rescale": "hertz/material 1e6 0.3 0.3 damping viscoelastic tangential mindlin_rescale NULL 1.0 0.5",
 }
 WALL = ("fix wall all wall/gran granular hooke 200000 50 damping mass_velocity "
@@ -95,9 +130,23 @@ write_restart state.restart
 """
 
 
+def single_words(model):
+    """single()'s outputs to dump: p1-p4 (tangential force), p5-p8 (rolling resistance)
+    when every type pair has rolling, p9 (twisting moment) when every one has twisting:
+    LAMMPS's single() reports what its model last held for the others (not reset)"""
+    lines = [model] if isinstance(model, str) else model
+    words = "p1 p2 p3 p4"
+    if all("rolling" in m for m in lines):
+        words += " p5 p6 p7 p8"
+    if all("twisting" in m for m in lines):
+        words += " p9"
+    return words
+
+
 def runner(kernel, newton, steps, model, write=False, read="state.restart"):
     """Continue the restart with a kernel; dump forces, torques and single()'s tangential
-    force of every pair at every step (17 significant digits: exact doubles).  The
+    force, rolling resistance and twisting moment of every pair (p1-p9: LAMMPS's own
+    functions of the pair's history) at every step (17 significant digits: exact doubles).  The
     pair_coeff lines are given again after the pair_style line: 29 Sep 2021's
     PairGranular::settings() clears its history flags, which pair_coeff sets."""
     return ct.header() + f"""
@@ -111,10 +160,10 @@ fix liq all property/atom d_liquid ghost yes
 {WALL}
 fix nve all nve/sphere
 timestep 0.0001
-compute pl all pair/local dist p1 p2 p3 p4
+compute pl all pair/local dist {single_words(model)}
 dump a all custom 1 atoms.*.{kernel} id x y z fx fy fz tqx tqy tqz
 dump_modify a format float %.17g sort id first yes
-dump l all local 1 local.*.{kernel} c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5]
+dump l all local 1 local.*.{kernel} {" ".join(f"c_pl[{k + 1}]" for k in range(1 + len(single_words(model).split())))}
 dump_modify l format float %.17g first yes
 run {steps}
 {"write_restart mid.restart" if write else ""}
@@ -180,11 +229,18 @@ class KernelTest(ct.DeckTest):
         self.assertIsNotNone(m, "the log does not say which kernel runs")
         return m.group(1) == "compiled contact kernel"
 
-    def state_is_rich(self, wd):
+    def state_is_rich(self, wd, model=""):
         """the restart state exercises the kernel: overlapping pairs with tangential force"""
         rows = read_local(dumps(wd, "local", "lammps")[min(dumps(wd, "local", "lammps"))])
         overl = [r for r in rows if r[4] != 0.0]
         self.assertGreater(len(overl), 200, "too few touching pairs with tangential force")
+        words = single_words(model).split()
+        if "p8" in words:
+            self.assertGreater(len([r for r in rows if r[8] != 0.0]), 200,
+                               "too few pairs with rolling resistance")
+        if "p9" in words:
+            self.assertGreater(len([r for r in rows if r[words.index("p9") + 1] != 0.0]), 200,
+                               "too few pairs with a twisting moment")
 
     def check(self, model, expect_compiled=True, variants=(("off", 1), ("on", 1))):
         if not KERNEL_ON:
@@ -194,7 +250,7 @@ class KernelTest(ct.DeckTest):
             with self.subTest(newton=newton, nprocs=nprocs):
                 wd = self.make(model, newton)
                 outs = self.compare_runs(wd, newton, nprocs, model)
-                self.state_is_rich(wd)
+                self.state_is_rich(wd, model)
                 self.assertFalse(self.kernel_said(outs["lammps"]))
                 self.assertEqual(self.kernel_said(outs["auto"]),
                                  expect_compiled and KERNEL_ON)
@@ -234,13 +290,40 @@ def _add(name, model):
     setattr(Covered, f"test_{name}", test)
 
 
-for _n, _m in COVERED.items():
+for _n, _m in list(COVERED.items()) + list(ROLLTWIST.items()):
     # coeff_restitution damping came with LAMMPS's 2023 refactor: 2021 has no such model
     if "coeff_restitution" in _m and 0 < ct.LAMMPS_YEAR < 2023:
         continue
     _add(_n, _m)
 _add("mixed_kernels", MIXED)
 _add("hertz_material_mixing", MIXING)
+
+
+class PerTypePair(KernelTest):
+    """Covered and uncovered type pairs in one deck: the kernel for the covered ones,
+    LAMMPS's GranularModel for the others, in one pass; the log names each type pair's
+    path; the bits of 'kernel lammps' for every pair, newton on and off"""
+
+    def per_pair(self, model, lammps_pairs, kernel_pairs, variants):
+        if not KERNEL_ON:
+            return self.lammps_path_only(model)
+        for newton, nprocs in variants:
+            with self.subTest(newton=newton, nprocs=nprocs):
+                wd = self.make(model, newton)
+                outs = self.compare_runs(wd, newton, nprocs, model)
+                self.state_is_rich(wd, model)
+                self.assertTrue(self.kernel_said(outs["auto"]))
+                self.assertIn("LAMMPS's GranularModel for", outs["auto"])
+                for p in lammps_pairs:
+                    self.assertRegex(outs["auto"], rf"\n  {p}: LAMMPS's GranularModel \(")
+                for p in kernel_pairs:
+                    self.assertRegex(outs["auto"], rf"\n  {p}: kernel ")
+
+    def test_mindlin_rescale_beside_kernels(self):
+        self.per_pair(MIXED_LMP, ["2 2"], ["1 1", "1 2"], (("off", 1), ("on", 1), ("on", 4)))
+
+    def test_jkr_beside_kernels(self):
+        self.per_pair(MIXED_JKR, ["1 2"], ["1 1", "2 2"], (("off", 1), ("on", 1), ("off", 2)))
 
 
 class Uncovered(KernelTest):
@@ -270,6 +353,16 @@ class Ranks(KernelTest):
                     outs = self.compare_runs(wd, newton, nprocs, model)
                     self.assertEqual(self.kernel_said(outs["auto"]), KERNEL_ON)
 
+    def test_mpi_rolling_twisting(self):
+        model = ROLLTWIST["hooke_massvel_linhist_roll_twsds"]
+        if not KERNEL_ON:
+            return self.lammps_path_only(model)
+        for newton, nprocs in (("off", 2), ("on", 2), ("off", 4), ("on", 4)):
+            with self.subTest(newton=newton, nprocs=nprocs):
+                wd = self.make(model, newton)
+                outs = self.compare_runs(wd, newton, nprocs, model)
+                self.assertTrue(self.kernel_said(outs["auto"]))
+
     def test_mpi_mixed(self):
         if not KERNEL_ON:
             return self.lammps_path_only(MIXED)
@@ -283,7 +376,14 @@ class Restart(KernelTest):
         file) has the bits of LAMMPS's path doing the same.  (A restart is not a
         continuation bit for bit in LAMMPS itself: the neighbour lists, hence the order of
         the force sums, are rebuilt at the restart; so both runs go through one.)"""
-        model = COVERED["hertzmat_visco_mindlin"]
+        self.restart_case(COVERED["hertzmat_visco_mindlin"])
+
+    def test_restart_rolling_twisting(self):
+        """the same with rolling and twisting history (and a LAMMPS-path type pair)"""
+        self.restart_case(ROLLTWIST["hertzmat_visco_mindlin_roll_twmarshall"])
+        self.restart_case(MIXED_LMP)
+
+    def restart_case(self, model):
         if not KERNEL_ON:
             return self.lammps_path_only(model)
         wd = self.make(model)
