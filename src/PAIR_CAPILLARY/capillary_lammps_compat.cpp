@@ -155,6 +155,15 @@ void *granular_model(LAMMPS_NS::PairGranular *p, int itype, int jtype)
   return p->models_list[idx];
 }
 
+bool granular_heat(LAMMPS_NS::PairGranular *p)
+{
+  for (int n = 0; n < p->nmodels; n++) {
+    auto *h = p->models_list[n]->heat_model;
+    if (h && h->name != "none") return true;
+  }
+  return false;
+}
+
 void granular_history_update(LAMMPS_NS::PairGranular *p, int update)
 {
   for (int n = 0; n < p->nmodels; n++) p->models_list[n]->history_update = update;
@@ -246,6 +255,11 @@ KernelChoice contact_kernel(LAMMPS_NS::PairGranular *, int, int, int)
 void *granular_model(LAMMPS_NS::PairGranular *, int, int)
 {
   return nullptr;
+}
+
+bool granular_heat(LAMMPS_NS::PairGranular *)
+{
+  return false;
 }
 
 void granular_history_update(LAMMPS_NS::PairGranular *, int) {}

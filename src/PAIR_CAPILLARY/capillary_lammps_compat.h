@@ -184,6 +184,8 @@ struct ModelPairIn {
   int i, j, itype, jtype;
 };
 void *granular_model(LAMMPS_NS::PairGranular *p, int itype, int jtype);
+// some type pair has a heat model (2021: no heat models)
+bool granular_heat(LAMMPS_NS::PairGranular *p);
 // every model advances its history, or not (a run's set-up), as PairGranular::compute()
 void granular_history_update(LAMMPS_NS::PairGranular *p, int update);
 // touch: the pair's touch flag, -1 without history; history: the pair's values.

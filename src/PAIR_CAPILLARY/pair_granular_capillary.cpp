@@ -340,7 +340,7 @@ void PairGranularCapillary::choose_kernels()
     }
   if (kernel_lammps) why = "kernel lammps";
   else if (fix_rigid) why = "a rigid-body fix (body masses)";
-  else if (heat_flag) why = "a heat model";
+  else if (CapillaryCompat::granular_heat(this)) why = "a heat model";
   else if (why.empty() && ncovered == 0) why = "no type pair in the kernel";
   if (why.empty()) {
     kdt = dt0;

@@ -310,7 +310,10 @@ class PerTypePair(KernelTest):
         for newton, nprocs in variants:
             with self.subTest(newton=newton, nprocs=nprocs):
                 wd = self.make(model, newton)
-                outs = self.compare_runs(wd, newton, nprocs, model)
+                # 20 steps: some contacts of LAMMPS's type pairs open and close again
+                # (the history zeroed when apart then matters: a loop that kept it
+                # failed the jkr deck from its 15th step on)
+                outs = self.compare_runs(wd, newton, nprocs, model, steps=20)
                 self.state_is_rich(wd, model)
                 self.assertTrue(self.kernel_said(outs["auto"]))
                 self.assertIn("LAMMPS's GranularModel for", outs["auto"])
