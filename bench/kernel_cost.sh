@@ -9,6 +9,10 @@
 #   lammps       granular/capillary kernel lammps, same pair_coeff (LAMMPS's GranularModel)
 #   kernel       granular/capillary (kernel auto: the compiled kernel where it covers)
 #   gran_hooke   gran/hooke/history as shipped
+# ROLLTWIST=1 adds the same contact with rolling and twisting resistance (granular_rt:
+# pair granular, kernel_rt: granular/capillary), pair_coeff words + " rolling sds 20000
+# 50 0.1 twisting marshall" (rolling stiffness a tenth of kn, the twisting spring from
+# the tangential one, Marshall 2009).
 # for each LAMMPS version of VERSIONS (default "2021 2026"; each set up with
 # LAMMPS_VERSION=V bash tools/lammps/build.sh). Interleaved repetitions; prints median
 # loop times and ratios side by side.  STEPS (default: the deck's 100) sets the run
@@ -36,7 +40,9 @@ for v in $VERSIONS; do
   cp "${src[$v]}/bench/data.chute" "$tmp/$v/"
 done
 coeff='hooke 200000.0 50.0 damping mass_velocity tangential linear_history 57142.857142857145 0 0.5'
+rt=' rolling sds 20000.0 50.0 0.1 twisting marshall'
 styles="granular lammps kernel gran_hooke"
+[ "${ROLLTWIST:-0}" = 1 ] && styles="$styles granular_rt kernel_rt"
 # the deck of one style: LAMMPS's in.chute with its pair_style and pair_coeff lines replaced
 deck() {    # version style
   local ps pc pre=""
@@ -45,6 +51,8 @@ deck() {    # version style
     lammps) pre="plugin load ${plug[$1]}"; ps="pair_style granular\/capillary kernel lammps"; pc="pair_coeff * * $coeff" ;;
     kernel) pre="plugin load ${plug[$1]}"; ps="pair_style granular\/capillary"; pc="pair_coeff * * $coeff" ;;
     gran_hooke) ps=""; pc="" ;;
+    granular_rt) ps="pair_style granular"; pc="pair_coeff * * $coeff$rt" ;;
+    kernel_rt) pre="plugin load ${plug[$1]}"; ps="pair_style granular\/capillary"; pc="pair_coeff * * $coeff$rt" ;;
   esac
   local in="${src[$1]}/bench/in.chute"
   if [ -n "$ps" ]; then
@@ -65,7 +73,10 @@ if [ "${INSTR:-0}" = 1 ]; then
         head -1 | awk '{gsub(",", "", $1); print $1}')
     done
     echo "LAMMPS $v"
-    for s in $styles; do printf "  %-12s %14s   granular / this %s\n" "$s" "${ir[$s]}" "$(ratio "${ir[granular]}" "${ir[$s]}")"; done
+    for s in $styles; do
+      case $s in *_rt) base=granular_rt ;; *) base=granular ;; esac
+      printf "  %-12s %14s   %s / this %s\n" "$s" "${ir[$s]}" "$base" "$(ratio "${ir[$base]}" "${ir[$s]}")"
+    done
     unset ir
   done
   exit 0
@@ -89,5 +100,10 @@ for v in $VERSIONS; do
   printf "  %-38s %8.3f s   granular / this %s\n" "granular/capillary kernel lammps" "$l" "$(ratio "$g" "$l")"
   printf "  %-38s %8.3f s   granular / this %s   kernel lammps / this %s\n" "granular/capillary (kernel auto)" "$k" "$(ratio "$g" "$k")" "$(ratio "$l" "$k")"
   printf "  %-38s %8.3f s   granular / this %s   this / kernel auto %s\n" "gran/hooke/history" "$h" "$(ratio "$g" "$h")" "$(ratio "$h" "$k")"
+  if [ "${ROLLTWIST:-0}" = 1 ]; then
+    grt=$(echo ${t[$v.granular_rt]} | median); krt=$(echo ${t[$v.kernel_rt]} | median)
+    printf "  %-38s %8.3f s\n" "pair granular, rolling+twisting" "$grt"
+    printf "  %-38s %8.3f s   granular_rt / this %s\n" "granular/capillary, rolling+twisting" "$krt" "$(ratio "$grt" "$krt")"
+  fi
   echo "  pair section, rep 1: granular $(awk '/^Pair /{print $3; exit}' "$tmp/$v/granular.1.out") s, kernel auto $(awk '/^Pair /{print $3; exit}' "$tmp/$v/kernel.1.out") s, gran/hooke/history $(awk '/^Pair /{print $3; exit}' "$tmp/$v/gran_hooke.1.out") s"
 done
