@@ -9,6 +9,11 @@
 # the script stops otherwise).  vb5e-3 is the bed of ../fixed-time and ../collapse
 # (V_b = 5e-3, wetf 12, the defaults): its thermo rows are those of the same stages there.
 #   bash examples/agglomerate-shear/sweeps/vbridge/make_beds.sh      (about 3 min on 2 cores)
+# With PAPER="1e-3 2.5e-2" (V_b values) it makes, instead, the paper-size beds of the pairs the
+# issue asks to rerun at paper size: the probe stage at each such V_b on ../paper's walls
+# (../paper/walls.data, made by ../paper/make_bed.sh) into paper-vbX/agg.restart, one rank, as
+# ../paper/make_bed.sh runs its own probe stage (same wetf 12, same liquid check).
+#   PAPER="1e-3 2.5e-2" bash examples/agglomerate-shear/sweeps/vbridge/make_beds.sh   (about 1 min each)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../../../.." && pwd)
 # shellcheck disable=SC1091
@@ -20,6 +25,30 @@ PLUGIN=${CAPILLARY_PLUGIN:-$PLUGIN_BUILD/capillaryplugin.so}
 MPIRUN=${MPIRUN:-mpirun --allow-run-as-root --oversubscribe}
 dir=$(cd "$(dirname "$0")" && pwd)
 cd "$here/examples/agglomerate-shear"
+# the liquid check of one probe log: stop if a member was left with under 2/3 V_b
+check_least() {
+  local vbf=$1 log=$2 least
+  least=$(sed -n 's/^STAGE wet: least free liquid on one member after the initial bridges \([0-9.]*\) V_b.*/\1/p' "$log")
+  echo "make_beds: V_b = $vbf V(d_min sphere): $(grep -h '^STAGE wet: [0-9]* wet' "$log"); least free liquid $least V_b"
+  awk -v x="$least" 'BEGIN { exit !(x >= 2.0 / 3.0) }' \
+    || { echo "make_beds: V_b = $vbf: a member has $least V_b left, below 2/3 V_b: raise its wetf"; exit 1; }
+}
+if [ -n "${PAPER:-}" ]; then
+  walls=$dir/../paper/walls.data
+  [ -f "$walls" ] || { echo "make_beds: $walls is missing: run ../paper/make_bed.sh first"; exit 1; }
+  for vbf in $PAPER; do
+    out=$dir/paper-vb$vbf
+    mkdir -p "$out"
+    ln -sf ../../paper/walls.data "$out/walls.data"
+    "$LMP" -in in.probe -var plugin "$PLUGIN" -var size paper -var out "$out" \
+      -var Vbf "$vbf" -var wetf 12 -var liqcheck 1 -log "$out/log.probe" > "$out/screen.probe" 2>&1 \
+      || { tail -20 "$out/screen.probe"; exit 1; }
+    sed -i "s|$here/||g" "$out/log.probe"
+    check_least "$vbf" "$out/log.probe"
+    md5sum "$out/agg.restart" | sed "s| .*/\(paper-vb[^/]*/agg.restart\)$|  \1|" | tee "$out/agg.restart.md5"
+  done
+  exit 0
+fi
 mkdir -p "$dir/bed"
 for st in bed walls; do
   if [ "$st" = bed ] && [ -f "$dir/bed/walls.data" ]; then break; fi
@@ -38,9 +67,6 @@ for pair in 1e-3:12 5e-3:12 2.5e-2:12 1e-1:12; do
     -var Vbf "$vbf" -var wetf "$wetf" -var liqcheck 1 -log "$out/log.probe" > "$out/screen.probe" 2>&1 \
     || { tail -20 "$out/screen.probe"; exit 1; }
   sed -i "s|$here/||g" "$out/log.probe"
-  least=$(sed -n 's/^STAGE wet: least free liquid on one member after the initial bridges \([0-9.]*\) V_b.*/\1/p' "$out/log.probe")
-  echo "make_beds: V_b = $vbf V(d_min sphere): $(grep -h '^STAGE wet: [0-9]* wet' "$out/log.probe"); least free liquid $least V_b"
-  awk -v x="$least" 'BEGIN { exit !(x >= 2.0 / 3.0) }' \
-    || { echo "make_beds: V_b = $vbf: a member has $least V_b left, below 2/3 V_b: raise its wetf"; exit 1; }
+  check_least "$vbf" "$out/log.probe"
   md5sum "$out/agg.restart" | sed "s| .*/\(vb[^/]*/agg.restart\)$|  \1|"
 done
