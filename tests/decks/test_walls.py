@@ -353,47 +353,46 @@ class Balance(ct.DeckTest):
         self.assertGreater(last[10], 0, "no wall bridge formed on the drum: test vacuous")
         self.assertGreater(last[3], 0, "fix capillary/wet gave nothing")
 
-    def test_deleted_while_bridged(self):
-        """a sphere deleted while bridged to the wall takes its bridge's liquid out the way
-        it takes its free liquid: counted as removed (output 9); the balance holds"""
+    def removed_with_its_bridge(self, setup, remove):
+        """a sphere of liquid L bridged to the floor, then REMOVE takes it out: the removed
+        liquid (output 9) is its free liquid and its bridge's, and the balance (output 8)
+        holds; returns the rows before and after"""
         L = 1e-10
-        # a second, dry sphere stays: 'delete_atoms group all' empties the box without
-        # closing each slot (LAMMPS's shortcut), a case of the bridge store of its own
-        extra = ('create_atoms 1 single 0.002 0.002 0.002\n'
-                 f'set atom 2 diameter {2*R} density {RHO}\n'
-                 'group gone id 1\n'
+        extra = (setup +
                  'variable tot equal f_CAPILLARY_BRIDGES[8]\n'
                  'variable removed equal f_CAPILLARY_BRIDGES[9]\n'
                  'run 0 post no\n'
-                 'print "CAP pre $(f_w[1]) $(v_tot:%.17g) $(v_removed:%.17g)"\n'
-                 'delete_atoms group gone compress no\n'
-                 'print "CAP post $(atoms) $(v_tot:%.17g) $(v_removed:%.17g)"\n')
+                 'print "CAP pre $(f_w[1]) $(v_tot:%.17g) $(v_removed:%.17g)"\n' + remove)
         out, _ = ct.run(one_sphere(wall("plane"), R - 1e-7, liquid=L, extra=extra))
         pre, post = ct.values(out, "pre")[0], ct.values(out, "post")[0]
         self.assertEqual(pre[0], 1.0, "not bridged: test vacuous")
-        self.assertEqual(post[0], 1.0)
         self.assertRel(post[2], L, 1e-15, "the removed liquid is the free liquid and the bridge's")
         self.assertRel(post[1], pre[1], 1e-15)
+        return pre, post
+
+    def test_deleted_while_bridged(self):
+        """a sphere deleted while bridged to the wall takes its bridge's liquid out the way
+        it takes its free liquid: counted as removed (output 9); the balance holds"""
+        # a second, dry sphere stays: 'delete_atoms group all' empties the box without
+        # closing each slot (LAMMPS's shortcut), a case of the bridge store of its own
+        _, post = self.removed_with_its_bridge(
+            'create_atoms 1 single 0.002 0.002 0.002\n'
+            f'set atom 2 diameter {2*R} density {RHO}\n'
+            'group gone id 1\n',
+            'delete_atoms group gone compress no\n'
+            'print "CAP post $(atoms) $(v_tot:%.17g) $(v_removed:%.17g)"\n')
+        self.assertEqual(post[0], 1.0)
 
     def test_lost_through_the_boundary_while_bridged(self):
         """a sphere sliding along the wall out through a non-periodic boundary while
         bridged: lost with its bridge's liquid, counted as removed"""
-        L = 1e-10
-        extra = ('variable tot equal f_CAPILLARY_BRIDGES[8]\n'
-                 'variable removed equal f_CAPILLARY_BRIDGES[9]\n'
-                 'thermo_modify lost ignore\n'
-                 'run 0 post no\n'
-                 'print "CAP pre $(f_w[1]) $(v_tot:%.17g) $(v_removed:%.17g)"\n'
-                 'fix mv all move linear 20 0 0\n'
-                 'run 3000\n'
-                 'print "CAP post $(atoms) $(v_tot:%.17g) $(v_removed:%.17g) $(f_w[5])"\n')
-        out, _ = ct.run(one_sphere(wall("plane"), R - 1e-7, liquid=L, extra=extra))
-        pre, post = ct.values(out, "pre")[0], ct.values(out, "post")[0]
-        self.assertEqual(pre[0], 1.0, "not bridged: test vacuous")
+        _, post = self.removed_with_its_bridge(
+            'thermo_modify lost ignore\n',
+            'fix mv all move linear 20 0 0\n'
+            'run 3000\n'
+            'print "CAP post $(atoms) $(v_tot:%.17g) $(v_removed:%.17g) $(f_w[5])"\n')
         self.assertEqual(post[0], 0.0, "the sphere was not lost")
         self.assertEqual(post[3], 0.0, "the bridge ruptured before the sphere left")
-        self.assertRel(post[2], L, 1e-15)
-        self.assertRel(post[1], pre[1], 1e-15)
 
 
 class Restart(ct.DeckTest):
