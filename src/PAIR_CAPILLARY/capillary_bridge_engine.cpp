@@ -32,7 +32,7 @@ static const char FIXID[] = "CAPILLARY_BRIDGES";
 
 BridgeEngine::BridgeEngine(LAMMPS *lmp, Pair *p, const std::string &style) :
     Pointers(lmp), owner(p), input(lmp, style), laws(lmp, input), reach(lmp, input),
-    links(lmp, p, input, laws), candidates(lmp, input), protocol(lmp, input, links),
+    links(lmp, p, input, laws), candidates(lmp, input), protocol(lmp, input, links, candidates),
     removal(lmp, style, links), fixb(nullptr), liquid_index(-1), liquid_active(0),
     need_setup(1), fix_final(0), migration_on(0)
 {
@@ -151,6 +151,14 @@ void BridgeEngine::init_style(const double *maxrad_dynamic, const double *maxrad
   links.recompute_constants = 0;
   for (int k = 0; k < modify->nfix; k++)
     if (utils::strmatch(modify->fix[k]->style, "^adapt")) links.recompute_constants = 1;
+  // the candidates keep the set of owned atoms that can pay between re-neighbourings,
+  // following the events; radii that change at any step (fix adapt) and the liquid
+  // that wall bridges take and give back at any step outside the events make it scan
+  // the list at every step instead
+  candidates.track_payers = !links.recompute_constants;
+  for (int k = 0; k < modify->nfix; k++)
+    if (utils::strmatch(modify->fix[k]->style, "^wall/gran.*capillary"))
+      candidates.track_payers = 0;
   need_setup = 1;
 }
 
@@ -205,7 +213,10 @@ void BridgeEngine::compute(NeighList *list, int **touch)
   const EventProtocol::Census c =
       protocol.census(rupture_flag(rupt), (int) !candidates.list().empty(),
                       links.missing_partner, links.nonfinite, candidates.oversize);
-  if (c.missing) removal.end_bridges_of_removed_atoms();
+  if (c.missing) {
+    removal.end_bridges_of_removed_atoms();
+    candidates.invalidate_payers();    // the partners of removed atoms got liquid back
+  }
   links.missing_partner = 0;
   if (c.events) protocol.resolve(rupt, candidates.list(), 0, c.migrate);
   links.finish();
@@ -314,6 +325,7 @@ void BridgeEngine::setup_liquid()
   // before the renumbering is followed: a one-sided bridge would pass for a removed atom
   check_border_group();
   removal.follow_renumbering();
+  candidates.invalidate_payers();
   rebuild();
   fill_shares();
   // the initial distribution: once, at the set-up of the first run (among the atoms wet
@@ -329,6 +341,7 @@ void BridgeEngine::setup_liquid()
         protocol.census(0, (int) !candidates.list().empty(), links.missing_partner, {0, 0},
                         candidates.oversize);
     if (c.missing) removal.end_bridges_of_removed_atoms();
+    candidates.invalidate_payers();
     links.missing_partner = 0;
     protocol.max_rounds = 0;
     if (c.events) protocol.resolve({}, candidates.list(), 1);
@@ -395,6 +408,7 @@ double BridgeEngine::drain_atoms(const std::vector<char> &drain)
   if (!fixb || liquid_index < 0) return 0.0;
   ensure_map();
   const double v = removal.drain_atoms(drain);
+  candidates.invalidate_payers();
   fixb->invalidate_output();
   return v;
 }

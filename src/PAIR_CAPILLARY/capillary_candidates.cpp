@@ -12,6 +12,8 @@
 
 #include "atom.h"
 #include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
 
 #include <cmath>
 
@@ -21,8 +23,9 @@ using Capillary::LiquidCoeff;
 /* ---------------------------------------------------------------------- */
 
 BridgeCandidates::BridgeCandidates(LAMMPS *lmp, const LiquidInput &in) :
-    Pointers(lmp), rmax_all(0.0), oversize({0, 0, 0.0, 0.0, 0, 0}), input(in), fixb(nullptr),
-    liquid_index(-1)
+    Pointers(lmp), rmax_all(0.0), track_payers(1), oversize({0, 0, 0.0, 0.0, 0, 0}), input(in),
+    fixb(nullptr), liquid_index(-1), pay_valid(0), pay_stamp(-1), pay_list(nullptr),
+    pay_nlocal(-1)
 {
 }
 
@@ -36,6 +39,7 @@ void BridgeCandidates::init(const double *maxrad_dynamic, const double *maxrad_f
 {
   fixb = store;
   liquid_index = index;
+  pay_valid = 0;
   const int ntypes = input.ntypes();
   rmax_all = 0.0;
   vmin_type.assign(ntypes + 1, HUGE_VAL);
@@ -201,20 +205,25 @@ void BridgeCandidates::on_contact(NeighList *list, int **touch)
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   const int *nbridge = fixb->nbridge;
-  // the atoms that could pay a share, in the order of the list, without a branch per
-  // atom: the smallest share i could pay is V_min R_i / (R_i + R_max), less a margin for
-  // round-off (1e-12, far above the rounding of the product form used here, which spares
-  // a division per atom: the test only skips atoms that cannot pay).  Payers and atoms
-  // whose liquid is spent alternate at random along the list (in LAMMPS's chute two
-  // thirds have spent it), and a branch on the test was mispredicted for about a third
   if ((int) payers.size() < inum) payers.resize(inum);
   int *pay = payers.data();
   int npay = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const double li = liq[i], ri = radius[i];
-    pay[npay] = i;
-    npay += (li > 0.0) & !(li * (ri + rmax_all) < (1.0 - 1e-12) * vmin_type[type[i]] * ri);
+  if (make_payers(list)) {
+    // the set in ascending index order, which is the list's (make_payers checked it)
+    const int nw = (int) paybits.size();
+    for (int w = 0; w < nw; w++)
+      for (uint64_t bits = paybits[w]; bits; bits &= bits - 1)
+        pay[npay++] = 64 * w + __builtin_ctzll(bits);
+  } else {
+    // the atoms that could pay a share, in the order of the list, without a branch per
+    // atom: payers and atoms whose liquid is spent alternate at random along the list
+    // (in LAMMPS's chute two thirds have spent it), and a branch on the test was
+    // mispredicted for about a third
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      pay[npay] = i;
+      npay += can_pay(liq[i], radius[i], type[i]);
+    }
   }
   for (int p = 0; p < npay; p++) {
     const int i = pay[p];
@@ -268,5 +277,70 @@ void BridgeCandidates::on_contact(NeighList *list, int **touch)
       if (liq[i] < si || liq[j] < sj) continue;
       cand.push_back({i, j, v, si, sj});
     }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the payer set (on_contact): the owned atoms of the list that can pay, a
+   bit per local index.  Made from the list (O(own atoms)) after each
+   re-neighbouring (the indices are new), at each run's set-up (set may
+   have changed d_liquid between runs), after another unit changed liquid
+   outside the events (invalidate_payers), and for a new list; between
+   those only the events change liquid, and liquid_changed() follows them.
+   Returns 0 when the set cannot stand for the list: the list is not in
+   ascending index order (the candidates must come in the list's order),
+   or a unit outside the engine writes liquid between re-neighbourings
+   (track_payers = 0); the caller then scans the list.
+------------------------------------------------------------------------- */
+
+int BridgeCandidates::make_payers(NeighList *list)
+{
+  if (!track_payers) return 0;
+  const int nlocal = atom->nlocal;
+  if (pay_valid && pay_stamp == neighbor->lastcall && pay_list == list &&
+      pay_nlocal == nlocal && !update->setupflag)
+    return 1;
+  pay_valid = 0;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  for (int ii = 1; ii < inum; ii++)
+    if (ilist[ii] <= ilist[ii - 1]) return 0;
+  if (inum > 0 && (ilist[0] < 0 || ilist[inum - 1] >= nlocal)) return 0;
+  const double *liq = atom->dvector[liquid_index];
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const size_t nw = ((size_t) nlocal + 63) / 64;
+  paybits.assign(nw, 0);
+  listed.assign(nw, 0);
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    listed[i >> 6] |= 1ULL << (i & 63);
+    paybits[i >> 6] |= (uint64_t) can_pay(liq[i], radius[i], type[i]) << (i & 63);
+  }
+  pay_valid = 1;
+  pay_stamp = neighbor->lastcall;
+  pay_list = list;
+  pay_nlocal = nlocal;
+  return 1;
+}
+
+/* ----------------------------------------------------------------------
+   after the events: the atoms whose liquid changed (the ones the event
+   protocol sends to the ghosts), O(changed).  Ghosts are not in the set
+------------------------------------------------------------------------- */
+
+void BridgeCandidates::liquid_changed(const std::vector<int> &atoms)
+{
+  if (!pay_valid) return;
+  const double *liq = atom->dvector[liquid_index];
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const int nlocal = pay_nlocal;
+  for (int i : atoms) {
+    if (i >= nlocal) continue;
+    const uint64_t bit = 1ULL << (i & 63);
+    if (!(listed[i >> 6] & bit)) continue;
+    if (can_pay(liq[i], radius[i], type[i])) paybits[i >> 6] |= bit;
+    else paybits[i >> 6] &= ~bit;
   }
 }

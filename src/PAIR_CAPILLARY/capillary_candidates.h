@@ -5,7 +5,15 @@
      - on contact: touching pairs of the parent style's neighbour list, both
        wet, whose type pair has capillary, not yet bridged, each able to pay
        its share (atoms that cannot pay the smallest share they could owe are
-       skipped before their neighbours are looked at);
+       skipped before their neighbours are looked at).  The owned atoms that
+       can pay are a bit set kept between re-neighbourings: made from the
+       list at each re-neighbouring and run set-up (O(own atoms)), updated
+       for the atoms whose liquid this step's events changed (O(changed)),
+       read in O(own atoms / 64 + payers) per step; made again whenever
+       another unit changed liquid outside the events (invalidate_payers),
+       and scanned afresh at every step where a unit outside the engine
+       writes liquid between re-neighbourings (track_payers = 0: wall
+       bridges, fix adapt);
      - the initial distribution: every pair of wet atoms whose gap is at most
        d_rupt, found in cells of the bridge reach among the wet local and
        ghost atoms: O(wet atoms), never all pairs.
@@ -29,6 +37,7 @@
 #include "capillary_coeffs.h"
 #include "capillary_liquid_rules.h"
 
+#include <cstdint>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -52,6 +61,12 @@ class BridgeCandidates : protected Pointers {
   // touch: the parent's contact flags of list (FixNeighHistory::firstflag), or nullptr
   void on_contact(NeighList *list, int **touch);
   void initial();
+  // the payer set: 0 = scan the list at every step (the facade, at init)
+  int track_payers;
+  // liquid changed outside the events (removal, drainage): the set is made again
+  void invalidate_payers() { pay_valid = 0; }
+  // after the events: the owned or ghost atoms whose liquid or bridge count changed
+  void liquid_changed(const std::vector<int> &atoms);
   void clear()
   {
     cand.clear();
@@ -76,7 +91,23 @@ class BridgeCandidates : protected Pointers {
   std::vector<double> vmin_type;    // smallest new-bridge volume of any wet pair of a type
   std::vector<Candidate> cand;
   std::vector<int> payers, touching_j;    // on_contact: atoms that can pay, touching neighbours
-  Capillary::BridgeShares shares(const Capillary::LiquidCoeff &, int i, int j);
+  // the owned atoms of the list (listed) and those of them that can pay (paybits), one
+  // bit per local index, valid while pay_valid and the list and indices are those of
+  // pay_stamp (the re-neighbouring they were made at)
+  std::vector<uint64_t> paybits, listed;
+  int pay_valid;
+  bigint pay_stamp;
+  NeighList *pay_list;
+  int pay_nlocal;
+  // the payer test: i could pay the smallest share it could owe.  The smallest share i
+  // could pay is V_min R_i / (R_i + R_max), less a margin for round-off (1e-12, far
+  // above the rounding of the product form used here, which spares a division per
+  // atom: the test only skips atoms that cannot pay)
+  int can_pay(double li, double ri, int ti) const
+  {
+    return (li > 0.0) & !(li * (ri + rmax_all) < (1.0 - 1e-12) * vmin_type[ti] * ri);
+  }
+  int make_payers(NeighList *list);  Capillary::BridgeShares shares(const Capillary::LiquidCoeff &, int i, int j);
 };
 
 }    // namespace LAMMPS_NS

@@ -23,8 +23,10 @@ using Entry = Capillary::LedgerEntry<tagint>;
 
 /* ---------------------------------------------------------------------- */
 
-EventProtocol::EventProtocol(LAMMPS *lmp, const LiquidInput &in, BridgeLinks &l) :
-    Pointers(lmp), max_rounds(0), input(in), links(l), fixb(nullptr), liquid_index(-1),
+EventProtocol::EventProtocol(LAMMPS *lmp, const LiquidInput &in, BridgeLinks &l,
+                             BridgeCandidates &c) :
+    Pointers(lmp), max_rounds(0), input(in), links(l), candidates(c), fixb(nullptr),
+    liquid_index(-1),
     rounds_warned(0), cap_warned(0)
 {
 }
@@ -309,10 +311,12 @@ void EventProtocol::resolve(const std::vector<BridgeLinks::Rupture> &rupt,
   fixb->nruptured += tot[1];
   fixb->nformed += tot[2];
 
-  // 6. the ghosts see this step's liquid and counts (only the atoms that changed travel)
+  // 6. the ghosts see this step's liquid and counts (only the atoms that changed travel),
+  //    and so does the candidates' set of the owned atoms that can pay
   fixb->comm_mode = FixCapillaryBridge::COMM_CHANGED;
   CapillaryCompat::forward_comm(comm, fixb);
   fixb->comm_mode = FixCapillaryBridge::COMM_LIQUID;
+  candidates.liquid_changed(fixb->changed_atoms());
   fixb->clear_changed();
 }
 

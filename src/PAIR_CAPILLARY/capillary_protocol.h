@@ -25,7 +25,8 @@
    Owns the board (capillary_message_board.h) that the store's reverse comm
    carries.
    Calls: the store (records), links (map lookups, new links, migrated
-   volumes), the payment rule, the liquid rules (capillary_liquid_rules.h).
+   volumes), candidates (the atoms whose liquid changed, for its payer
+   set), the payment rule, the liquid rules (capillary_liquid_rules.h).
    Called by: the facade.
 ------------------------------------------------------------------------- */
 
@@ -50,7 +51,7 @@ class LiquidInput;
 
 class EventProtocol : protected Pointers {
  public:
-  EventProtocol(LAMMPS *, const LiquidInput &, BridgeLinks &);
+  EventProtocol(LAMMPS *, const LiquidInput &, BridgeLinks &, BridgeCandidates &);
   void attach(FixCapillaryBridge *store, int liquid_index);
   MessageBoard board;
 
@@ -77,6 +78,7 @@ class EventProtocol : protected Pointers {
  private:
   const LiquidInput &input;
   BridgeLinks &links;
+  BridgeCandidates &candidates;
   FixCapillaryBridge *fixb;
   int liquid_index;
   int rounds_warned;

@@ -120,6 +120,7 @@ class FixCapillaryBridge : public Fix {
   // liquid, count; the dense form when that is no shorter)
   void mark_changed(int i);
   void clear_changed();
+  const std::vector<int> &changed_atoms() const { return changed_list; }
   enum { COMM_LIQUID, COMM_SELFTAG, COMM_FLAG, COMM_CHANGED };
   int comm_mode;
   std::vector<tagint> flag;    // per local and ghost atom, for COMM_FLAG
