@@ -225,43 +225,81 @@ void BridgeCandidates::on_contact(NeighList *list, int **touch)
       npay += can_pay(liq[i], radius[i], type[i]);
     }
   }
-  for (int p = 0; p < npay; p++) {
-    const int i = pay[p];
-    const int ti = type[i];
-    const int *jlist = firstneigh[i];
-    const tagint *partners = fixb->partner[i];
-    const int nbi = nbridge[i];
-    const double *xi = x + 3 * i;
-    const double ri = radius[i];
-    int nj = numneigh[i];
-    // the touching neighbours first, in their order, without a branch per neighbour
-    // (touching and open pairs alternate at random along a row: a branch on the flag
-    // was mispredicted about every other pair)
-    if (touch) {
-      if ((int) touching_j.size() < nj) touching_j.resize(nj);
-      int *tj_list = touching_j.data();
-      const int *touching = touch[i];
-      int n = 0;
-      for (int jj = 0; jj < nj; jj++) {
-        tj_list[n] = jlist[jj];
-        n += (touching[jj] != 0);
+  // In batches of payers, three passes, each in the order of the list, so that the
+  // candidates come in the order they always did: (1) the touching neighbours of each
+  // payer, without a branch per neighbour (touching and open pairs alternate at random
+  // along a row: a branch on the flag was mispredicted about every other pair); (2)
+  // those that are wet, again without a branch; (3) the other tests.  Each pass asks
+  // for what the next one reads of the partners (random atoms: their liquid, position,
+  // radius, type, ID, and the row of bridges of the payer) before it is read, so that
+  // the cache misses of a batch overlap instead of following each other.
+  constexpr int PAYER_BATCH = 32;
+  for (int p0 = 0; p0 < npay; p0 += PAYER_BATCH) {
+    const int pend = (npay - p0 < PAYER_BATCH) ? npay : p0 + PAYER_BATCH;
+    int n = 0;
+    for (int p = p0; p < pend; p++) {
+      const int i = pay[p];
+      if (p + 8 < npay) {
+        const int a = pay[p + 8];
+        __builtin_prefetch(firstneigh[a]);
+        if (touch) __builtin_prefetch(touch[a]);
       }
-      jlist = tj_list;
-      nj = n;
+      const int *jlist = firstneigh[i];
+      const int nj = numneigh[i];
+      if ((int) touching_j.size() < n + nj) {
+        touching_j.resize(2 * (n + nj));
+        touching_i.resize(2 * (n + nj));
+      }
+      int *bj = touching_j.data(), *bi = touching_i.data();
+      const int n0 = n;
+      if (touch) {
+        const int *touching = touch[i];
+        for (int jj = 0; jj < nj; jj++) {
+          bj[n] = jlist[jj] & NEIGHMASK;
+          bi[n] = i;
+          n += (touching[jj] != 0);
+        }
+      } else {
+        for (int jj = 0; jj < nj; jj++) {
+          bj[n] = jlist[jj] & NEIGHMASK;
+          bi[n++] = i;
+        }
+      }
+      for (int k = n0; k < n; k++) __builtin_prefetch(liq + bj[k]);
+      if (n > n0 && nbridge[i] > 0) __builtin_prefetch(fixb->partner[i]);
     }
-    for (int jj = 0; jj < nj; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      if (!(liq[j] > 0.0)) continue;
+    const int *bj = touching_j.data(), *bi = touching_i.data();
+    if ((int) wet_k.size() < n) wet_k.resize(n);
+    int *wk = wet_k.data();
+    int nw = 0;
+    for (int k = 0; k < n; k++) {
+      wk[nw] = k;
+      nw += (liq[bj[k]] > 0.0);
+    }
+    for (int w = 0; w < nw; w++) {
+      const int j = bj[wk[w]];
+      __builtin_prefetch(x + 3 * j);
+      __builtin_prefetch(radius + j);
+      __builtin_prefetch(type + j);
+      __builtin_prefetch(tag + j);
+    }
+    for (int w = 0; w < nw; w++) {
+      const int k = wk[w];
+      const int i = bi[k], j = bj[k];
+      const int ti = type[i];
       const int tj = type[j];
       const LiquidCoeff &lq = input.lc(ti, tj);
       if (!lq.cap) continue;
-      const double *xj = x + 3 * j;
+      const double *xi = x + 3 * i, *xj = x + 3 * j;
+      const double ri = radius[i];
       const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
       const double radsum = ri + radius[j];
       if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
       // already bridged (the store's find_bridge, on the row of i read once): the whole
       // row without an early exit, whose place along the row is random (its count is the
       // same for every neighbour of i, so the loop's own branch is predicted)
+      const tagint *partners = fixb->partner[i];
+      const int nbi = nbridge[i];
       const tagint tj_tag = tag[j];
       int bridged = 0;
       for (int m = 0; m < nbi; m++) bridged |= (partners[m] == tj_tag);

@@ -90,7 +90,9 @@ class BridgeCandidates : protected Pointers {
   int liquid_index;
   std::vector<double> vmin_type;    // smallest new-bridge volume of any wet pair of a type
   std::vector<Candidate> cand;
-  std::vector<int> payers, touching_j;    // on_contact: atoms that can pay, touching neighbours
+  // on_contact: atoms that can pay; a batch's touching pairs (payer, neighbour) and
+  // which of them are wet
+  std::vector<int> payers, touching_i, touching_j, wet_k;
   // the owned atoms of the list (listed) and those of them that can pay (paybits), one
   // bit per local index, valid while pay_valid and the list and indices are those of
   // pay_stamp (the re-neighbouring they were made at)
