@@ -88,15 +88,19 @@ void BridgeLinks::build_map()
     if (liq[i] > 0.0 || fixb->nbridge[i] > 0) tagmap.insert(tag[i], i);
 }
 
-int BridgeLinks::closest_partner(int i, tagint jtag) const
+// (inline, with the helpers below that only this file calls: build_links() calls them
+// per record, and a call through the plugin's PLT each was a third of its instructions)
+inline int BridgeLinks::closest_image(int i, tagint jtag) const
 {
   int j = tagmap.first(jtag);
   if (j < 0) return -1;
-  double **x = atom->x;
+  const double *x = atom->x[0];
+  const double *xi = x + 3 * i;
   int best = -1;
   double rbest = HUGE_VAL;
   for (; j >= 0; j = tagmap.next_of(j)) {
-    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double *xj = x + 3 * j;
+    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
     const double rsq = dx * dx + dy * dy + dz * dz;
     if (rsq < rbest) {
       rbest = rsq;
@@ -106,20 +110,25 @@ int BridgeLinks::closest_partner(int i, tagint jtag) const
   return best;
 }
 
+int BridgeLinks::closest_partner(int i, tagint jtag) const
+{
+  return closest_image(i, jtag);
+}
+
 /* ----------------------------------------------------------------------
    which rank evaluates a bridge: with newton on the owner of the lower ID
    (its force on a ghost partner is reverse-communicated); with newton off
    both owners, each for its own atom, and a pair of owned atoms once
 ------------------------------------------------------------------------- */
 
-int BridgeLinks::keep_link(int i, int j) const
+inline int BridgeLinks::keep_link(int i, int j) const
 {
   const tagint *tag = atom->tag;
   if (j < atom->nlocal || force->newton_pair) return tag[i] < tag[j];
   return 1;
 }
 
-BridgeLinks::Link BridgeLinks::make_link(int i, int j, double vb) const
+inline BridgeLinks::Link BridgeLinks::make_link(int i, int j, double vb) const
 {
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int ti = atom->type[i], tj = atom->type[j];
@@ -145,7 +154,7 @@ BridgeLinks::Link BridgeLinks::make_link(int i, int j, double vb) const
   return l;
 }
 
-BridgeLinks::Hot BridgeLinks::hot_of(const Link &l)
+inline BridgeLinks::Hot BridgeLinks::hot_of(const Link &l)
 {
   Hot h;
   h.i = l.i;
@@ -168,22 +177,60 @@ void BridgeLinks::build_links()
   const int nlocal = atom->nlocal;
   const int newton = force->newton_pair;
   const tagint *tag = atom->tag;
-  for (int i = 0; i < nlocal; i++)
-    for (int m = 0; m < fixb->nbridge[i]; m++) {
-      const tagint jt = fixb->partner[i][m];
-      // newton on: the owner of the lower ID keeps the link (keep_link), whichever image
-      // is closest; the other side only checks that its partner is still here
-      if (newton && tag[i] > jt) {
-        if (tagmap.first(jt) < 0) missing_partner = 1;
-        continue;
-      }
-      const int j = closest_partner(i, jt);
-      if (j < 0) {
-        missing_partner = 1;
-        continue;
-      }
-      if (keep_link(i, j)) push_link(make_link(i, j, fixb->volume[i][m]));
+  const double *x = atom->nmax > 0 ? atom->x[0] : nullptr;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type;
+  // the records in their order (owned atom, record), each with its partner's ID
+  // (the store's rows of partners and volumes are maxbridge wide, a few entries used:
+  // rows of later atoms are asked for ahead too)
+  recs.clear();
+  constexpr int AHEAD_ROW = 8;
+  for (int i = 0; i < nlocal; i++) {
+    if (i + AHEAD_ROW < nlocal) {
+      __builtin_prefetch(fixb->partner[i + AHEAD_ROW]);
+      __builtin_prefetch(fixb->volume[i + AHEAD_ROW]);
     }
+    for (int m = 0; m < fixb->nbridge[i]; m++) recs.push_back({i, m, fixb->partner[i][m]});
+  }
+  const int nrec = (int) recs.size();
+  // Each record's partner is a random atom: its map slot, its chain, position, radius,
+  // mass, type and ID are cache misses one after the other.  The loop asks for them
+  // ahead, in two stages (the slot AHEAD_SLOT records ahead, then, once the slot is
+  // there, the partner's data AHEAD_DATA records ahead), and does the same work in the
+  // same order as before, so the same links in the same order.
+  constexpr int AHEAD_SLOT = 16, AHEAD_DATA = 8;
+  for (int k = 0; k < nrec && k < AHEAD_SLOT; k++) tagmap.prefetch(recs[k].jt);
+  for (int k = 0; k < nrec; k++) {
+    if (k + AHEAD_SLOT < nrec) tagmap.prefetch(recs[k + AHEAD_SLOT].jt);
+    if (k + AHEAD_DATA < nrec) {
+      const Rec &r = recs[k + AHEAD_DATA];
+      if (!(newton && tag[r.i] > r.jt)) {
+        const int j = tagmap.first(r.jt);
+        if (j >= 0) {
+          __builtin_prefetch(x + 3 * j);
+          __builtin_prefetch(radius + j);
+          __builtin_prefetch(rmass + j);
+          __builtin_prefetch(type + j);
+          __builtin_prefetch(tag + j);
+          tagmap.prefetch_next(j);
+        }
+      }
+    }
+    const int i = recs[k].i;
+    const tagint jt = recs[k].jt;
+    // newton on: the owner of the lower ID keeps the link (keep_link), whichever image
+    // is closest; the other side only checks that its partner is still here
+    if (newton && tag[i] > jt) {
+      if (tagmap.first(jt) < 0) missing_partner = 1;
+      continue;
+    }
+    const int j = closest_image(i, jt);
+    if (j < 0) {
+      missing_partner = 1;
+      continue;
+    }
+    if (keep_link(i, j)) push_link(make_link(i, j, fixb->volume[i][recs[k].m]));
+  }
   dirty = 0;
   links_dt = update->dt;
 }

@@ -185,8 +185,15 @@ class BridgeLinks : protected Pointers {
   void refresh_volumes();
 
   void build_map();
+  // build_links(): the records of the owned atoms, in order, with their partners' IDs
+  struct Rec {
+    int i, m;
+    tagint jt;
+  };
+  std::vector<Rec> recs;
   void build_links();
   int keep_link(int i, int j) const;
+  int closest_image(int i, tagint jtag) const;    // closest_partner(), inline here
   Link make_link(int i, int j, double vb) const;
   double capillary_magnitude(const Link &l, double gap) const;
   // capillary and lubrication magnitudes of a link at separation (dx, dy, dz), r, with
