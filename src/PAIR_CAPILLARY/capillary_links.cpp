@@ -161,18 +161,13 @@ inline BridgeLinks::Hot BridgeLinks::hot_of(const Link &l)
   h.j = l.j;
   h.flags = (l.later ? HOT_LATER : 0) | (l.both ? HOT_BOTH : 0) |
       (l.model == Capillary::RICHEFEU ? HOT_RICHEFEU : 0) | (l.b.lubc > 0.0 ? HOT_LUB : 0);
-  h.radsum = l.b.radsum;
-  h.cutsq = l.b.cutsq;
-  h.kr = l.b.kr;
-  h.invlam = l.b.invlam;
   return h;
 }
 
 void BridgeLinks::build_links()
 {
   memo.c = nullptr;
-  links.clear();
-  hot.clear();
+  clear_links();
   missing_partner = 0;
   const int nlocal = atom->nlocal;
   const int newton = force->newton_pair;
@@ -367,6 +362,7 @@ template <bool TALLY> void BridgeLinks::pass_links()
   const tagint *tag = atom->tag;
   const double zmax = input.maxbridge;
   const Hot *hl = hot.data();
+  const HotCols cols = hot_cols();
 
   auto apply = [&](int k, int i, int j, int both, double dx, double dy, double dz,
                    double fpair, double fc, double fl, double rinv) {
@@ -398,7 +394,7 @@ template <bool TALLY> void BridgeLinks::pass_links()
     // a non-finite position (x * 0 == 0 holds for every finite x, fails for inf and
     // NaN) or, below, a non-finite force (a velocity through the lubrication) stops
     // the run at this step's reduction, before anything is applied or printed
-    if (!(rsq <= h.cutsq)) {
+    if (!(rsq <= cols.cutsq[k])) {
       if (!(rsq * 0.0 == 0.0)) {
         if (nonfinite.first == 0 || tag[i] < nonfinite.first) nonfinite = {tag[i], links[k].jtag};
         return;
@@ -409,9 +405,9 @@ template <bool TALLY> void BridgeLinks::pass_links()
     }
     const double r = sqrt(rsq);
     const double rinv = 1.0 / r;
-    const double gap = r - h.radsum;
+    const double gap = r - cols.radsum[k];
     const double fc = (h.flags & HOT_RICHEFEU)
-        ? h.kr * Capillary::exp_neg((gap > 0.0 ? gap : 0.0) * h.invlam)
+        ? cols.kr[k] * Capillary::exp_neg((gap > 0.0 ? gap : 0.0) * cols.invlam[k])
         : capillary_magnitude(links[k], gap);
     double fl = 0.0;
     if (h.flags & HOT_LUB) {
@@ -454,7 +450,7 @@ template <bool TALLY> void BridgeLinks::pass_links()
   for (int k0 = 0; k0 < n; k0 += BLOCK) {
     const int nb = (n - k0 < BLOCK) ? n - k0 : BLOCK;
     const Hot *hb = hl + k0;
-    first(hb, nb, x, blk);
+    first(cols.from(k0), nb, x, blk);
     const int *slow = blk.kind;
     const double *bfp = blk.fp, *bdx = blk.dx, *bdy = blk.dy, *bdz = blk.dz;
     int b;
@@ -488,36 +484,36 @@ template <bool TALLY> void BridgeLinks::pass_links()
    give the same bits; sqrt and division, the slowest, go two or four at a time
 ------------------------------------------------------------------------- */
 
-void BridgeLinks::block_scalar(const Hot *hb, int from, int nb, const double *x, Block &o)
+void BridgeLinks::block_scalar(const HotCols &c, int from, int nb, const double *x, Block &o)
 {
   for (int b = from; b < nb; b++) {
-    const Hot &h = hb[b];
+    const Hot &h = c.h[b];
     const double *xi = x + 3 * h.i, *xj = x + 3 * h.j;
     const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
     const double rsq = dx * dx + dy * dy + dz * dz;
     const double r = sqrt(rsq);
     const double rinv = 1.0 / r;
-    const double gap = r - h.radsum;
+    const double gap = r - c.radsum[b];
     // exp_neg(0) is 1 exactly: kappa R * 1 under overlap, without a branch on the sign
     // of the gap (touching and open bridges alternate at random along the list)
-    const double y = (gap > 0.0 ? gap : 0.0) * h.invlam;
-    const double fc = h.kr * Capillary::exp_neg_core(y < 700.0 ? y : 0.0);
+    const double y = (gap > 0.0 ? gap : 0.0) * c.invlam[b];
+    const double fc = c.kr[b] * Capillary::exp_neg_core(y < 700.0 ? y : 0.0);
     o.fp[b] = (0.0 - fc) * rinv;
     o.dx[b] = dx;
     o.dy[b] = dy;
     o.dz[b] = dz;
-    o.kind[b] = block_kind(h.flags, rsq <= h.cutsq, y < 700.0);
+    o.kind[b] = block_kind(h.flags, rsq <= c.cutsq[b], y < 700.0);
   }
 }
 
-void BridgeLinks::block_sse2(const Hot *hb, int nb, const double *x, Block &o)
+void BridgeLinks::block_sse2(const HotCols &c, int nb, const double *x, Block &o)
 {
   int b = 0;
   // (-DCAPILLARY_NO_SIMD leaves the scalar loop alone: the same bits, for checking that)
 #if defined(__SSE2__) && !defined(CAPILLARY_NO_SIMD)
   const __m128d zero = _mm_setzero_pd(), ylim = _mm_set1_pd(700.0);
   for (; b + 1 < nb; b += 2) {
-    const Hot &h0 = hb[b], &h1 = hb[b + 1];
+    const Hot &h0 = c.h[b], &h1 = c.h[b + 1];
     const double *xi0 = x + 3 * h0.i, *xj0 = x + 3 * h0.j;
     const double *xi1 = x + 3 * h1.i, *xj1 = x + 3 * h1.j;
     const __m128d dx = _mm_sub_pd(_mm_set_pd(xi1[0], xi0[0]), _mm_set_pd(xj1[0], xj0[0]));
@@ -527,33 +523,33 @@ void BridgeLinks::block_sse2(const Hot *hb, int nb, const double *x, Block &o)
         _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
     const __m128d r = _mm_sqrt_pd(rsq);
     const __m128d rinv = _mm_div_pd(_mm_set1_pd(1.0), r);
-    const __m128d gap = _mm_sub_pd(r, _mm_set_pd(h1.radsum, h0.radsum));
+    const __m128d gap = _mm_sub_pd(r, _mm_loadu_pd(c.radsum + b));
     // max(gap, 0) returns its second operand for NaN and +-0: gap > 0 ? gap : 0.0
-    const __m128d y = _mm_mul_pd(_mm_max_pd(gap, zero), _mm_set_pd(h1.invlam, h0.invlam));
+    const __m128d y = _mm_mul_pd(_mm_max_pd(gap, zero), _mm_loadu_pd(c.invlam + b));
     const __m128d inrange = _mm_cmplt_pd(y, ylim);
     const __m128d fc =
-        _mm_mul_pd(_mm_set_pd(h1.kr, h0.kr), Capillary::exp_neg_core2(_mm_and_pd(inrange, y)));
+        _mm_mul_pd(_mm_loadu_pd(c.kr + b), Capillary::exp_neg_core2(_mm_and_pd(inrange, y)));
     _mm_storeu_pd(o.fp + b, _mm_mul_pd(_mm_sub_pd(zero, fc), rinv));
     _mm_storeu_pd(o.dx + b, dx);
     _mm_storeu_pd(o.dy + b, dy);
     _mm_storeu_pd(o.dz + b, dz);
     const int ok =
-        _mm_movemask_pd(_mm_and_pd(inrange, _mm_cmple_pd(rsq, _mm_set_pd(h1.cutsq, h0.cutsq))));
+        _mm_movemask_pd(_mm_and_pd(inrange, _mm_cmple_pd(rsq, _mm_loadu_pd(c.cutsq + b))));
     const int yok = _mm_movemask_pd(inrange);
     o.kind[b] = block_kind(h0.flags, ok & 1, yok & 1);
     o.kind[b + 1] = block_kind(h1.flags, ok & 2, yok & 2);
   }
 #endif
-  block_scalar(hb, b, nb, x, o);
+  block_scalar(c, b, nb, x, o);
 }
 
 #if defined(CAPILLARY_AVX2)
-void BridgeLinks::block_avx2(const Hot *hb, int nb, const double *x, Block &o)
+void BridgeLinks::block_avx2(const HotCols &c, int nb, const double *x, Block &o)
 {
   int b = 0;
   const __m256d zero = _mm256_setzero_pd(), ylim = _mm256_set1_pd(700.0);
   for (; b + 3 < nb; b += 4) {
-    const Hot &h0 = hb[b], &h1 = hb[b + 1], &h2 = hb[b + 2], &h3 = hb[b + 3];
+    const Hot &h0 = c.h[b], &h1 = c.h[b + 1], &h2 = c.h[b + 2], &h3 = c.h[b + 3];
     const double *xi0 = x + 3 * h0.i, *xj0 = x + 3 * h0.j;
     const double *xi1 = x + 3 * h1.i, *xj1 = x + 3 * h1.j;
     const double *xi2 = x + 3 * h2.i, *xj2 = x + 3 * h2.j;
@@ -569,18 +565,18 @@ void BridgeLinks::block_avx2(const Hot *hb, int nb, const double *x, Block &o)
     const __m256d r = _mm256_sqrt_pd(rsq);
     const __m256d rinv = _mm256_div_pd(_mm256_set1_pd(1.0), r);
     const __m256d gap =
-        _mm256_sub_pd(r, _mm256_set_pd(h3.radsum, h2.radsum, h1.radsum, h0.radsum));
+        _mm256_sub_pd(r, _mm256_loadu_pd(c.radsum + b));
     // max(gap, 0) returns its second operand for NaN and +-0: gap > 0 ? gap : 0.0
     const __m256d y = _mm256_mul_pd(_mm256_max_pd(gap, zero),
-                                    _mm256_set_pd(h3.invlam, h2.invlam, h1.invlam, h0.invlam));
+                                    _mm256_loadu_pd(c.invlam + b));
     const __m256d inrange = _mm256_cmp_pd(y, ylim, _CMP_LT_OQ);
-    const __m256d fc = _mm256_mul_pd(_mm256_set_pd(h3.kr, h2.kr, h1.kr, h0.kr),
+    const __m256d fc = _mm256_mul_pd(_mm256_loadu_pd(c.kr + b),
                                      Capillary::exp_neg_core4(_mm256_and_pd(inrange, y)));
     _mm256_storeu_pd(o.fp + b, _mm256_mul_pd(_mm256_sub_pd(zero, fc), rinv));
     _mm256_storeu_pd(o.dx + b, dx);
     _mm256_storeu_pd(o.dy + b, dy);
     _mm256_storeu_pd(o.dz + b, dz);
-    const __m256d cut = _mm256_set_pd(h3.cutsq, h2.cutsq, h1.cutsq, h0.cutsq);
+    const __m256d cut = _mm256_loadu_pd(c.cutsq + b);
     const int ok = _mm256_movemask_pd(_mm256_and_pd(inrange, _mm256_cmp_pd(rsq, cut, _CMP_LE_OQ)));
     const int yok = _mm256_movemask_pd(inrange);
     o.kind[b] = block_kind(h0.flags, ok & 1, yok & 1);
@@ -588,7 +584,7 @@ void BridgeLinks::block_avx2(const Hot *hb, int nb, const double *x, Block &o)
     o.kind[b + 2] = block_kind(h2.flags, ok & 4, yok & 4);
     o.kind[b + 3] = block_kind(h3.flags, ok & 8, yok & 8);
   }
-  block_scalar(hb, b, nb, x, o);
+  block_scalar(c, b, nb, x, o);
 }
 #endif
 
@@ -774,5 +770,5 @@ void BridgeLinks::finish()
 double BridgeLinks::memory_usage() const
 {
   return tagmap.bytes() + (double) links.capacity() * sizeof(Link) +
-      (double) hot.capacity() * sizeof(Hot);
+      (double) hot.capacity() * sizeof(Hot) + 4.0 * (double) hot_radsum.capacity() * sizeof(double);
 }

@@ -107,16 +107,27 @@ class BridgeLinks : protected Pointers {
     Capillary::BridgeConstants b;
   };
   std::vector<Link> links;
-  // what the pass reads of each link, in the same order as links (48 bytes instead of
-  // the record's 88: the pass streams this array at every step); kept by push_link()
-  // and drop_link() alone
+  // what the pass reads of each link, in the same order as links (44 bytes instead of
+  // the record's 88: the pass streams these arrays at every step): the atoms and flags,
+  // and the four constants of the common bridge one column each, so that the first
+  // loop loads them four links at a time (one load, not four and three shuffles); kept
+  // by push_link(), set_link() and drop_link() alone
   struct Hot {
     int i, j;
     int flags;    // HOT_* below
-    double radsum, cutsq, kr, invlam;
   };
   enum { HOT_LATER = 1, HOT_BOTH = 2, HOT_RICHEFEU = 4, HOT_LUB = 8 };
   std::vector<Hot> hot;
+  std::vector<double> hot_radsum, hot_cutsq, hot_kr, hot_invlam;
+  struct HotCols {
+    const Hot *h;
+    const double *radsum, *cutsq, *kr, *invlam;
+    HotCols from(int k) const { return {h + k, radsum + k, cutsq + k, kr + k, invlam + k}; }
+  };
+  HotCols hot_cols() const
+  {
+    return {hot.data(), hot_radsum.data(), hot_cutsq.data(), hot_kr.data(), hot_invlam.data()};
+  }
   // the first loop of the pass over a block of links (pass_links): the common bridge of
   // each from arithmetic alone, and what the second loop does with it (BLOCK_*)
   static constexpr int BLOCK = 64;
@@ -132,23 +143,32 @@ class BridgeLinks : protected Pointers {
     return within ? BLOCK_FAST : BLOCK_SLOW;
   }
   // one function per instruction set, the same bits (chosen once, at construction)
-  using BlockFn = void (*)(const Hot *, int, const double *, Block &);
+  using BlockFn = void (*)(const HotCols &, int, const double *, Block &);
   BlockFn block_fn;
-  static void block_scalar(const Hot *, int from, int nb, const double *x, Block &);
-  static void block_sse2(const Hot *, int nb, const double *x, Block &);
+  static void block_scalar(const HotCols &, int from, int nb, const double *x, Block &);
+  static void block_sse2(const HotCols &, int nb, const double *x, Block &);
 #if defined(CAPILLARY_AVX2)
-  CAPILLARY_TARGET_AVX2 static void block_avx2(const Hot *, int nb, const double *x, Block &);
+  CAPILLARY_TARGET_AVX2 static void block_avx2(const HotCols &, int nb, const double *x,
+                                               Block &);
 #endif
   static Hot hot_of(const Link &l);
   void push_link(const Link &l)
   {
     links.push_back(l);
     hot.push_back(hot_of(l));
+    hot_radsum.push_back(l.b.radsum);
+    hot_cutsq.push_back(l.b.cutsq);
+    hot_kr.push_back(l.b.kr);
+    hot_invlam.push_back(l.b.invlam);
   }
   void set_link(size_t k, const Link &l)
   {
     links[k] = l;
     hot[k] = hot_of(l);
+    hot_radsum[k] = l.b.radsum;
+    hot_cutsq[k] = l.b.cutsq;
+    hot_kr[k] = l.b.kr;
+    hot_invlam[k] = l.b.invlam;
   }
   void drop_link(size_t k)    // the last link fills the hole
   {
@@ -156,6 +176,16 @@ class BridgeLinks : protected Pointers {
     links.pop_back();
     hot[k] = hot.back();
     hot.pop_back();
+    for (std::vector<double> *c : {&hot_radsum, &hot_cutsq, &hot_kr, &hot_invlam}) {
+      (*c)[k] = c->back();
+      c->pop_back();
+    }
+  }
+  void clear_links()
+  {
+    links.clear();
+    hot.clear();
+    for (std::vector<double> *c : {&hot_radsum, &hot_cutsq, &hot_kr, &hot_invlam}) c->clear();
   }
   // the constants of the last link made, with what they were made from: the links of
   // a rank mostly share a volume and a few radii, and a cube root, two square roots and
