@@ -14,13 +14,16 @@
 # count, bridge-steps (mean bridges x steps) and the liquid model's cost per bridge-step,
 # (t_wet - t_dry) / bridge-steps.  With OLD=<a worktree> the wet decks also run with that
 # tree's plugin (OLD/build, OLD/build-2021): before/after in the same run (NEW=<a tree>
-# for another plugin than this tree's own).
+# for another plugin than this tree's own).  OLD may also be a plugin file itself (for
+# the 2026 build), and OLD_<version>=<plugin file> names the old plugin of one version
+# (OLD_2021=... beside OLD=.../build/capillaryplugin.so).
 #
 #   bash bench/chute_cost.sh          # VERSIONS="2026 2021" REPS=3 STEPS=1000
 #   OLD=/path/to/base REPS=3 bash bench/chute_cost.sh
 #   CASES="hooke.0.off hooke.1.off" bash bench/chute_cost.sh    # FORM.WET.NEWTON, a subset
 #   OLD=/path/to/base COMPARE=400 bash bench/chute_cost.sh   # histories, not times
 #   METRIC=cpu bash bench/chute_cost.sh      # the loops' CPU time instead of wall time
+#   SHOW_RUNS=1 bash bench/chute_cost.sh     # also every repetition's time of each case
 #   PAUSE_PATTERN=in.shear bash bench/chute_cost.sh   # SIGSTOP what matches during each
 #                                                     # repetition (SIGCONT after, always)
 # Interleaved repetitions, medians, 1 rank.  The LAMMPS deck and data are read from the
@@ -103,7 +106,10 @@ for v in $versions; do
   plug[$v]=${NEW:-$here}/$b/capillaryplugin.so
   [ -f "${plug[$v]}" ] || { echo "no ${plug[$v]}: run LAMMPS_VERSION=$v bash tools/lammps/build.sh" >&2; exit 1; }
   if [ -n "$old" ]; then
-    oplug[$v]=$old/$b/capillaryplugin.so
+    ov=OLD_$v
+    if [ -n "${!ov:-}" ]; then oplug[$v]=${!ov}
+    elif [ -f "$old" ]; then oplug[$v]=$old
+    else oplug[$v]=$old/$b/capillaryplugin.so; fi
     [ -f "${oplug[$v]}" ] || { echo "no ${oplug[$v]}" >&2; exit 1; }
   fi
   mkdir -p "$tmp/$v"
@@ -190,6 +196,10 @@ for r in $(seq "$reps"); do
 done
 
 med() { echo "${t[$1]}" | median; }
+# SHOW_RUNS=1: every repetition's time of every case, in the order they ran
+if [ -n "${SHOW_RUNS:-}" ]; then
+  for k in $(printf '%s\n' "${!t[@]}" | sort); do echo "  runs $k:${t[$k]}"; done
+fi
 nsper() { awk -v w="$1" -v d="$2" -v b="$3" -v s="$steps" 'BEGIN{printf "%.1f", (w-d)/(b*s)*1e9}'; }
 echo "LAMMPS bench/in.chute + data.chute (32000 spheres), $steps steps, 1 rank; median of $reps interleaved runs"
 printf "  %-5s %-22s %-6s %8s %8s %8s %9s %12s %14s\n" LAMMPS form newton "dry (s)" "wet (s)" wet/dry \
@@ -210,9 +220,9 @@ for v in $versions; do
     done
   done
 done
-[[ " $cases " == *" gran.0.off "*" gran.0.on "* ]] && for v in $versions; do
+[[ " $cases " == *" hooke.0.off "*" hooke.0.on "*" gran.0.off "*" gran.0.on "* ]] && for v in $versions; do
   echo "  $v: pair granular dry / gran/hooke/history dry: newton off $(ratio "$(med "$v.gran.0.off")" "$(med "$v.hooke.0.off")"), on $(ratio "$(med "$v.gran.0.on")" "$(med "$v.hooke.0.on")")"
 done
-[ -n "$old" ] && echo "  OLD = $old (its plugin on the wet decks; the dry decks are LAMMPS's own styles)"
+[ -n "$old" ] && for v in $versions; do echo "  OLD $v = ${oplug[$v]} (its plugin on the wet decks; the dry decks are LAMMPS's own styles)"; done
 echo "  (ns/bridge-step = (t_wet - t_dry) / (mean bridges x steps): everything the liquid makes"
 echo "   the run cost, over the same deck dry; the set-up with its initial bridges is not in the loop time)"
