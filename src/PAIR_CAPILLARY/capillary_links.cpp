@@ -88,15 +88,19 @@ void BridgeLinks::build_map()
     if (liq[i] > 0.0 || fixb->nbridge[i] > 0) tagmap.insert(tag[i], i);
 }
 
-int BridgeLinks::closest_partner(int i, tagint jtag) const
+// (inline, with the helpers below that only this file calls: build_links() calls them
+// per record, and a call through the plugin's PLT each was a third of its instructions)
+inline int BridgeLinks::closest_image(int i, tagint jtag) const
 {
   int j = tagmap.first(jtag);
   if (j < 0) return -1;
-  double **x = atom->x;
+  const double *x = atom->x[0];
+  const double *xi = x + 3 * i;
   int best = -1;
   double rbest = HUGE_VAL;
   for (; j >= 0; j = tagmap.next_of(j)) {
-    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double *xj = x + 3 * j;
+    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
     const double rsq = dx * dx + dy * dy + dz * dz;
     if (rsq < rbest) {
       rbest = rsq;
@@ -106,20 +110,25 @@ int BridgeLinks::closest_partner(int i, tagint jtag) const
   return best;
 }
 
+int BridgeLinks::closest_partner(int i, tagint jtag) const
+{
+  return closest_image(i, jtag);
+}
+
 /* ----------------------------------------------------------------------
    which rank evaluates a bridge: with newton on the owner of the lower ID
    (its force on a ghost partner is reverse-communicated); with newton off
    both owners, each for its own atom, and a pair of owned atoms once
 ------------------------------------------------------------------------- */
 
-int BridgeLinks::keep_link(int i, int j) const
+inline int BridgeLinks::keep_link(int i, int j) const
 {
   const tagint *tag = atom->tag;
   if (j < atom->nlocal || force->newton_pair) return tag[i] < tag[j];
   return 1;
 }
 
-BridgeLinks::Link BridgeLinks::make_link(int i, int j, double vb) const
+inline BridgeLinks::Link BridgeLinks::make_link(int i, int j, double vb) const
 {
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int ti = atom->type[i], tj = atom->type[j];
@@ -145,45 +154,78 @@ BridgeLinks::Link BridgeLinks::make_link(int i, int j, double vb) const
   return l;
 }
 
-BridgeLinks::Hot BridgeLinks::hot_of(const Link &l)
+inline BridgeLinks::Hot BridgeLinks::hot_of(const Link &l)
 {
   Hot h;
   h.i = l.i;
   h.j = l.j;
   h.flags = (l.later ? HOT_LATER : 0) | (l.both ? HOT_BOTH : 0) |
       (l.model == Capillary::RICHEFEU ? HOT_RICHEFEU : 0) | (l.b.lubc > 0.0 ? HOT_LUB : 0);
-  h.radsum = l.b.radsum;
-  h.cutsq = l.b.cutsq;
-  h.kr = l.b.kr;
-  h.invlam = l.b.invlam;
   return h;
 }
 
 void BridgeLinks::build_links()
 {
   memo.c = nullptr;
-  links.clear();
-  hot.clear();
+  clear_links();
   missing_partner = 0;
   const int nlocal = atom->nlocal;
   const int newton = force->newton_pair;
   const tagint *tag = atom->tag;
-  for (int i = 0; i < nlocal; i++)
-    for (int m = 0; m < fixb->nbridge[i]; m++) {
-      const tagint jt = fixb->partner[i][m];
-      // newton on: the owner of the lower ID keeps the link (keep_link), whichever image
-      // is closest; the other side only checks that its partner is still here
-      if (newton && tag[i] > jt) {
-        if (tagmap.first(jt) < 0) missing_partner = 1;
-        continue;
-      }
-      const int j = closest_partner(i, jt);
-      if (j < 0) {
-        missing_partner = 1;
-        continue;
-      }
-      if (keep_link(i, j)) push_link(make_link(i, j, fixb->volume[i][m]));
+  const double *x = atom->nmax > 0 ? atom->x[0] : nullptr;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type;
+  // the records in their order (owned atom, record), each with its partner's ID
+  // (the store's rows of partners and volumes are maxbridge wide, a few entries used:
+  // rows of later atoms are asked for ahead too)
+  recs.clear();
+  constexpr int AHEAD_ROW = 8;
+  for (int i = 0; i < nlocal; i++) {
+    if (i + AHEAD_ROW < nlocal) {
+      __builtin_prefetch(fixb->partner[i + AHEAD_ROW]);
+      __builtin_prefetch(fixb->volume[i + AHEAD_ROW]);
     }
+    for (int m = 0; m < fixb->nbridge[i]; m++) recs.push_back({i, m, fixb->partner[i][m]});
+  }
+  const int nrec = (int) recs.size();
+  // Each record's partner is a random atom: its map slot, its chain, position, radius,
+  // mass, type and ID are cache misses one after the other.  The loop asks for them
+  // ahead, in two stages (the slot AHEAD_SLOT records ahead, then, once the slot is
+  // there, the partner's data AHEAD_DATA records ahead), and does the same work in the
+  // same order as before, so the same links in the same order.
+  constexpr int AHEAD_SLOT = 16, AHEAD_DATA = 8;
+  for (int k = 0; k < nrec && k < AHEAD_SLOT; k++) tagmap.prefetch(recs[k].jt);
+  for (int k = 0; k < nrec; k++) {
+    if (k + AHEAD_SLOT < nrec) tagmap.prefetch(recs[k + AHEAD_SLOT].jt);
+    if (k + AHEAD_DATA < nrec) {
+      const Rec &r = recs[k + AHEAD_DATA];
+      if (!(newton && tag[r.i] > r.jt)) {
+        const int j = tagmap.first(r.jt);
+        if (j >= 0) {
+          __builtin_prefetch(x + 3 * j);
+          __builtin_prefetch(radius + j);
+          __builtin_prefetch(rmass + j);
+          __builtin_prefetch(type + j);
+          __builtin_prefetch(tag + j);
+          tagmap.prefetch_next(j);
+        }
+      }
+    }
+    const int i = recs[k].i;
+    const tagint jt = recs[k].jt;
+    // newton on: the owner of the lower ID keeps the link (keep_link), whichever image
+    // is closest; the other side only checks that its partner is still here
+    if (newton && tag[i] > jt) {
+      if (tagmap.first(jt) < 0) missing_partner = 1;
+      continue;
+    }
+    const int j = closest_image(i, jt);
+    if (j < 0) {
+      missing_partner = 1;
+      continue;
+    }
+    if (keep_link(i, j)) push_link(make_link(i, j, fixb->volume[i][recs[k].m]));
+  }
   dirty = 0;
   links_dt = update->dt;
 }
@@ -320,6 +362,7 @@ template <bool TALLY> void BridgeLinks::pass_links()
   const tagint *tag = atom->tag;
   const double zmax = input.maxbridge;
   const Hot *hl = hot.data();
+  const HotCols cols = hot_cols();
 
   auto apply = [&](int k, int i, int j, int both, double dx, double dy, double dz,
                    double fpair, double fc, double fl, double rinv) {
@@ -351,7 +394,7 @@ template <bool TALLY> void BridgeLinks::pass_links()
     // a non-finite position (x * 0 == 0 holds for every finite x, fails for inf and
     // NaN) or, below, a non-finite force (a velocity through the lubrication) stops
     // the run at this step's reduction, before anything is applied or printed
-    if (!(rsq <= h.cutsq)) {
+    if (!(rsq <= cols.cutsq[k])) {
       if (!(rsq * 0.0 == 0.0)) {
         if (nonfinite.first == 0 || tag[i] < nonfinite.first) nonfinite = {tag[i], links[k].jtag};
         return;
@@ -362,9 +405,9 @@ template <bool TALLY> void BridgeLinks::pass_links()
     }
     const double r = sqrt(rsq);
     const double rinv = 1.0 / r;
-    const double gap = r - h.radsum;
+    const double gap = r - cols.radsum[k];
     const double fc = (h.flags & HOT_RICHEFEU)
-        ? h.kr * Capillary::exp_neg((gap > 0.0 ? gap : 0.0) * h.invlam)
+        ? cols.kr[k] * Capillary::exp_neg((gap > 0.0 ? gap : 0.0) * cols.invlam[k])
         : capillary_magnitude(links[k], gap);
     double fl = 0.0;
     if (h.flags & HOT_LUB) {
@@ -407,7 +450,7 @@ template <bool TALLY> void BridgeLinks::pass_links()
   for (int k0 = 0; k0 < n; k0 += BLOCK) {
     const int nb = (n - k0 < BLOCK) ? n - k0 : BLOCK;
     const Hot *hb = hl + k0;
-    first(hb, nb, x, blk);
+    first(cols.from(k0), nb, x, blk);
     const int *slow = blk.kind;
     const double *bfp = blk.fp, *bdx = blk.dx, *bdy = blk.dy, *bdz = blk.dz;
     int b;
@@ -441,36 +484,36 @@ template <bool TALLY> void BridgeLinks::pass_links()
    give the same bits; sqrt and division, the slowest, go two or four at a time
 ------------------------------------------------------------------------- */
 
-void BridgeLinks::block_scalar(const Hot *hb, int from, int nb, const double *x, Block &o)
+void BridgeLinks::block_scalar(const HotCols &c, int from, int nb, const double *x, Block &o)
 {
   for (int b = from; b < nb; b++) {
-    const Hot &h = hb[b];
+    const Hot &h = c.h[b];
     const double *xi = x + 3 * h.i, *xj = x + 3 * h.j;
     const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
     const double rsq = dx * dx + dy * dy + dz * dz;
     const double r = sqrt(rsq);
     const double rinv = 1.0 / r;
-    const double gap = r - h.radsum;
+    const double gap = r - c.radsum[b];
     // exp_neg(0) is 1 exactly: kappa R * 1 under overlap, without a branch on the sign
     // of the gap (touching and open bridges alternate at random along the list)
-    const double y = (gap > 0.0 ? gap : 0.0) * h.invlam;
-    const double fc = h.kr * Capillary::exp_neg_core(y < 700.0 ? y : 0.0);
+    const double y = (gap > 0.0 ? gap : 0.0) * c.invlam[b];
+    const double fc = c.kr[b] * Capillary::exp_neg_core(y < 700.0 ? y : 0.0);
     o.fp[b] = (0.0 - fc) * rinv;
     o.dx[b] = dx;
     o.dy[b] = dy;
     o.dz[b] = dz;
-    o.kind[b] = block_kind(h.flags, rsq <= h.cutsq, y < 700.0);
+    o.kind[b] = block_kind(h.flags, rsq <= c.cutsq[b], y < 700.0);
   }
 }
 
-void BridgeLinks::block_sse2(const Hot *hb, int nb, const double *x, Block &o)
+void BridgeLinks::block_sse2(const HotCols &c, int nb, const double *x, Block &o)
 {
   int b = 0;
   // (-DCAPILLARY_NO_SIMD leaves the scalar loop alone: the same bits, for checking that)
 #if defined(__SSE2__) && !defined(CAPILLARY_NO_SIMD)
   const __m128d zero = _mm_setzero_pd(), ylim = _mm_set1_pd(700.0);
   for (; b + 1 < nb; b += 2) {
-    const Hot &h0 = hb[b], &h1 = hb[b + 1];
+    const Hot &h0 = c.h[b], &h1 = c.h[b + 1];
     const double *xi0 = x + 3 * h0.i, *xj0 = x + 3 * h0.j;
     const double *xi1 = x + 3 * h1.i, *xj1 = x + 3 * h1.j;
     const __m128d dx = _mm_sub_pd(_mm_set_pd(xi1[0], xi0[0]), _mm_set_pd(xj1[0], xj0[0]));
@@ -480,33 +523,33 @@ void BridgeLinks::block_sse2(const Hot *hb, int nb, const double *x, Block &o)
         _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
     const __m128d r = _mm_sqrt_pd(rsq);
     const __m128d rinv = _mm_div_pd(_mm_set1_pd(1.0), r);
-    const __m128d gap = _mm_sub_pd(r, _mm_set_pd(h1.radsum, h0.radsum));
+    const __m128d gap = _mm_sub_pd(r, _mm_loadu_pd(c.radsum + b));
     // max(gap, 0) returns its second operand for NaN and +-0: gap > 0 ? gap : 0.0
-    const __m128d y = _mm_mul_pd(_mm_max_pd(gap, zero), _mm_set_pd(h1.invlam, h0.invlam));
+    const __m128d y = _mm_mul_pd(_mm_max_pd(gap, zero), _mm_loadu_pd(c.invlam + b));
     const __m128d inrange = _mm_cmplt_pd(y, ylim);
     const __m128d fc =
-        _mm_mul_pd(_mm_set_pd(h1.kr, h0.kr), Capillary::exp_neg_core2(_mm_and_pd(inrange, y)));
+        _mm_mul_pd(_mm_loadu_pd(c.kr + b), Capillary::exp_neg_core2(_mm_and_pd(inrange, y)));
     _mm_storeu_pd(o.fp + b, _mm_mul_pd(_mm_sub_pd(zero, fc), rinv));
     _mm_storeu_pd(o.dx + b, dx);
     _mm_storeu_pd(o.dy + b, dy);
     _mm_storeu_pd(o.dz + b, dz);
     const int ok =
-        _mm_movemask_pd(_mm_and_pd(inrange, _mm_cmple_pd(rsq, _mm_set_pd(h1.cutsq, h0.cutsq))));
+        _mm_movemask_pd(_mm_and_pd(inrange, _mm_cmple_pd(rsq, _mm_loadu_pd(c.cutsq + b))));
     const int yok = _mm_movemask_pd(inrange);
     o.kind[b] = block_kind(h0.flags, ok & 1, yok & 1);
     o.kind[b + 1] = block_kind(h1.flags, ok & 2, yok & 2);
   }
 #endif
-  block_scalar(hb, b, nb, x, o);
+  block_scalar(c, b, nb, x, o);
 }
 
 #if defined(CAPILLARY_AVX2)
-void BridgeLinks::block_avx2(const Hot *hb, int nb, const double *x, Block &o)
+void BridgeLinks::block_avx2(const HotCols &c, int nb, const double *x, Block &o)
 {
   int b = 0;
   const __m256d zero = _mm256_setzero_pd(), ylim = _mm256_set1_pd(700.0);
   for (; b + 3 < nb; b += 4) {
-    const Hot &h0 = hb[b], &h1 = hb[b + 1], &h2 = hb[b + 2], &h3 = hb[b + 3];
+    const Hot &h0 = c.h[b], &h1 = c.h[b + 1], &h2 = c.h[b + 2], &h3 = c.h[b + 3];
     const double *xi0 = x + 3 * h0.i, *xj0 = x + 3 * h0.j;
     const double *xi1 = x + 3 * h1.i, *xj1 = x + 3 * h1.j;
     const double *xi2 = x + 3 * h2.i, *xj2 = x + 3 * h2.j;
@@ -522,18 +565,18 @@ void BridgeLinks::block_avx2(const Hot *hb, int nb, const double *x, Block &o)
     const __m256d r = _mm256_sqrt_pd(rsq);
     const __m256d rinv = _mm256_div_pd(_mm256_set1_pd(1.0), r);
     const __m256d gap =
-        _mm256_sub_pd(r, _mm256_set_pd(h3.radsum, h2.radsum, h1.radsum, h0.radsum));
+        _mm256_sub_pd(r, _mm256_loadu_pd(c.radsum + b));
     // max(gap, 0) returns its second operand for NaN and +-0: gap > 0 ? gap : 0.0
     const __m256d y = _mm256_mul_pd(_mm256_max_pd(gap, zero),
-                                    _mm256_set_pd(h3.invlam, h2.invlam, h1.invlam, h0.invlam));
+                                    _mm256_loadu_pd(c.invlam + b));
     const __m256d inrange = _mm256_cmp_pd(y, ylim, _CMP_LT_OQ);
-    const __m256d fc = _mm256_mul_pd(_mm256_set_pd(h3.kr, h2.kr, h1.kr, h0.kr),
+    const __m256d fc = _mm256_mul_pd(_mm256_loadu_pd(c.kr + b),
                                      Capillary::exp_neg_core4(_mm256_and_pd(inrange, y)));
     _mm256_storeu_pd(o.fp + b, _mm256_mul_pd(_mm256_sub_pd(zero, fc), rinv));
     _mm256_storeu_pd(o.dx + b, dx);
     _mm256_storeu_pd(o.dy + b, dy);
     _mm256_storeu_pd(o.dz + b, dz);
-    const __m256d cut = _mm256_set_pd(h3.cutsq, h2.cutsq, h1.cutsq, h0.cutsq);
+    const __m256d cut = _mm256_loadu_pd(c.cutsq + b);
     const int ok = _mm256_movemask_pd(_mm256_and_pd(inrange, _mm256_cmp_pd(rsq, cut, _CMP_LE_OQ)));
     const int yok = _mm256_movemask_pd(inrange);
     o.kind[b] = block_kind(h0.flags, ok & 1, yok & 1);
@@ -541,7 +584,7 @@ void BridgeLinks::block_avx2(const Hot *hb, int nb, const double *x, Block &o)
     o.kind[b + 2] = block_kind(h2.flags, ok & 4, yok & 4);
     o.kind[b + 3] = block_kind(h3.flags, ok & 8, yok & 8);
   }
-  block_scalar(hb, b, nb, x, o);
+  block_scalar(c, b, nb, x, o);
 }
 #endif
 
@@ -727,5 +770,5 @@ void BridgeLinks::finish()
 double BridgeLinks::memory_usage() const
 {
   return tagmap.bytes() + (double) links.capacity() * sizeof(Link) +
-      (double) hot.capacity() * sizeof(Hot);
+      (double) hot.capacity() * sizeof(Hot) + 4.0 * (double) hot_radsum.capacity() * sizeof(double);
 }
