@@ -160,6 +160,60 @@ print "CAP d ${{nb}} ${{nf}}"
         self.assertEqual(ct.values(out, "d")[0], n_ref)
 
 
+
+def regained_deck(neigh):
+    """Three spheres on a line: A bridged to B, B spent by that bridge (its liquid is its
+    share of it), C wet and coming towards B, which is held in place.  A leaves, the
+    bridge A-B ruptures and gives B its share back, then C touches B: with formation
+    contact a bridge B-C forms on that contact.  'neigh' is the neigh_modify line."""
+    R, rho = 4e-4, 2500.0
+    return ct.sphere_box("-5e-3 5e-3 -2e-3 2e-3 -2e-3 2e-3") + f"""
+fix liq all property/atom d_liquid ghost yes
+create_atoms 1 single 0 0 0
+create_atoms 1 single {2 * R} 0 0
+create_atoms 1 single {4 * R + 9e-4} 0 0
+set group all diameter {2 * R} density {rho}
+set atom 1 d_liquid {4 * V}
+set atom 2 d_liquid {V / 2}
+set atom 3 d_liquid {4 * V}
+velocity all set 0 0 0
+set atom 1 vx -1.0
+set atom 3 vx -1.0
+group b id 2
+neighbor 1.5e-3 bin
+{neigh}
+pair_style granular/capillary
+pair_coeff * * hooke 1e6 0.8 tangential linear_history 8e5 1.0 0.3 damping velocity capillary 0.073 0 volume {V}
+timestep 5e-7
+fix nve all nve/sphere
+fix hold b setforce 0 0 0
+""" + tc.STATS + """
+thermo_style custom step atoms
+thermo_modify lost ignore
+fix pr all print 20 "CAP t $(step) ${nb} ${nf} ${nr} $(v_tot:%.17g)" screen yes
+run 3000
+"""
+
+
+class Regained(ct.DeckTest):
+
+    def test_payer_again_between_reneighbourings(self):
+        """an atom that could not pay and gets liquid back from a rupture forms a bridge at
+        its next contact whether or not the neighbour list was built in between: the same
+        bridge counts, step by step, with the list built every step and built once"""
+        every, _ = run(regained_deck("neigh_modify every 1 delay 0 check no"))
+        once, _ = run(regained_deck("neigh_modify every 100000 delay 0 check no"))
+        a, b = ct.values(every, "t"), ct.values(once, "t")
+        # the case the test is for: one initial bridge, its rupture, then one new bridge
+        self.assertEqual(a[0][1:3], [1.0, 1.0], "not one initial bridge A-B: test vacuous")
+        self.assertEqual(a[-1][2:4], [2.0, 1.0], "no rupture then formation: test vacuous")
+        formed = next(r[0] for r in a if r[2] == 2.0)
+        ruptured = next(r[0] for r in a if r[3] == 1.0)
+        self.assertLess(ruptured, formed, "B-C formed before A-B ruptured: test vacuous")
+        self.assertEqual([r[:4] for r in a], [r[:4] for r in b])
+        for r in a + b:
+            self.assertRel(r[4], 8.5 * V, 1e-13, "liquid balance")
+
 class RoundOff(ct.DeckTest):
     """An atom whose free liquid is exactly the sum of the four shares it pays (volume
     4e-11, equal spheres: shares of 2e-11, summed to 8.000000000000001e-11) is left at
