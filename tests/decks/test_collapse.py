@@ -194,6 +194,18 @@ class SizeFactorAndFate(unittest.TestCase):
         self.assertAlmostEqual(f["g"][1], math.hypot(0.05, 0.05), places=12)
         self.assertIsNone(f["e"])           # no erosion in either run: no ratio
 
+    def test_size_factor_pairs_the_same_bridge_volume(self):
+        # the V_b sweep: a paper run at V_b = 1e-3 beside the reduced run of its point at
+        # 1e-3, not at another volume (the reduced runs of every V_b share their point)
+        rows = [dict(row("b1_vb1e-3", 0.01, 8, 0.3, 0.2), Vbf=1e-3),
+                dict(row("rb1_vb1e-3", 0.01, 8, 0.1, 0.4, size="reduced"), Vbf=1e-3),
+                dict(row("rb1_vb1e-1", 0.01, 8, 0.2, 0.1, size="reduced"), Vbf=1e-1),
+                dict(row("c1_vb2.5e-2", 0.04, 8, 0.3, 0.2), Vbf=2.5e-2),
+                dict(row("rc1_vb1e-1", 0.04, 8, 0.2, 0.1, size="reduced"), Vbf=1e-1)]
+        got = collapse.size_factors(rows)
+        self.assertEqual([(p["name"], q["name"]) for p, q, _ in got], [("b1_vb1e-3", "rb1_vb1e-3")])
+        self.assertAlmostEqual(got[0][2]["g"][0], 3.0, places=12)
+
     def test_fate(self):
         base = {"dispersed": False, "Me_end": 0.2, "dMe_max": 0.05}
         self.assertEqual(collapse.fate(base), ("survives", False))

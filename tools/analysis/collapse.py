@@ -313,14 +313,15 @@ def xi_I_groups(rows):
 def size_factors(rows):
     """[(paper run, reduced run, {m: (ratio, rel_err) or None})]: each paper-size run of
     perturb 0 beside the reduced run at the same nominal point (I_target, gamma_s) with the
-    same formation and k_n, K t_i paper / reduced at the measured shear rate, the relative
-    errors (slope and scatter) in quadrature."""
-    reduced = {(r["formation"], r["kn"], r["I_target"], r["gamma_s"]): r for r in rows
-               if r["size"] == "reduced" and r["perturb"] == 0}
+    same formation, k_n and bridge volume, K t_i paper / reduced at the measured shear rate,
+    the relative errors (slope and scatter) in quadrature."""
+    def key(r):
+        return (r["formation"], r["kn"], r.get("Vbf", VBF), r["I_target"], r["gamma_s"])
+    reduced = {key(r): r for r in rows if r["size"] == "reduced" and r["perturb"] == 0}
     out = []
     for p in sorted((r for r in rows if r["size"] == "paper" and r["perturb"] == 0),
                     key=lambda r: r["name"]):
-        q = reduced.get((p["formation"], p["kn"], p["I_target"], p["gamma_s"]))
+        q = reduced.get(key(p))
         if q is None:
             continue
         f = {}
