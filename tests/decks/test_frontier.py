@@ -66,10 +66,21 @@ class Sources(unittest.TestCase):
             json.dump({"rows": [{"name": "a1", "size": "paper", "formation": "none", "kn": 1e5,
                                  "I": 0.004, "I_nominal": 0.005, "xi": 4.0, "Me_end": 0.0,
                                  "dispersed": False, "gdot_reading": "agg"}]}, f)
+        # the V_b sweep holds reduced and paper-size runs: each keeps its size (a paper
+        # run is drawn large)
+        vdir = os.path.join(self.d, "sweeps", "vbridge", "results")
+        os.makedirs(vdir)
+        with open(os.path.join(vdir, "collapse.json"), "w") as f:
+            json.dump({"rows": [dict(name=n, size=sz, formation="none", kn=1e5, Vbf=1e-3, I=0.006,
+                                     I_nominal=0.01, xi=8.0, Me_end=0.0, dispersed=False,
+                                     gdot_reading="agg")
+                                for n, sz in (("rb1_vb1e-3", "reduced"), ("b1_vb1e-3", "paper"))]}, f)
         out = os.path.join(self.d, "out")
         self.assertEqual(frontier.main(["--scene", self.d, "--out", out]), 0)
         with open(os.path.join(out, "frontier.json")) as f:
             pts = {p["name"]: p for p in json.load(f)["points"]}
+        self.assertTrue(pts.pop("b1_vb1e-3")["scene"].startswith("paper,"))
+        self.assertTrue(pts.pop("rb1_vb1e-3")["scene"].startswith("reduced,"))
         self.assertEqual(set(pts), {"p01", "p02", "a1"})
         # p01 above the frontier (0.001^(1/4)/0.052 = 3.4 < 8), no erosion: agrees
         self.assertEqual(pts["p01"]["state"], "non-eroding")
@@ -80,7 +91,7 @@ class Sources(unittest.TestCase):
         self.assertFalse(pts["a1"]["agrees"])
         self.assertTrue(os.path.isfile(os.path.join(out, "frontier.png")))
         with open(os.path.join(out, "frontier.md")) as f:
-            self.assertIn("| all | 3 | 2 | 2 |", f.read())
+            self.assertIn("| all | 5 | 4 | 4 |", f.read())
 
 
 if __name__ == "__main__":

@@ -157,7 +157,7 @@ def from_vbridge(scene):
     """The bridge-volume sweep, once run and analysed by tools/analysis/collapse.py."""
     return collapse_points(
         os.path.join(scene, "sweeps", "vbridge", "results", "collapse.json"), "vbridge",
-        lambda r: f"reduced, formation none, V_b {r.get('Vbf', 5e-3):g} V(d_min)")
+        lambda r: f"{r['size']}, formation none, V_b {r.get('Vbf', 5e-3):g} V(d_min)")
 
 
 SOURCES = (from_fixed_strain, from_fixed_time, from_collapse, from_size_effect, from_vbridge)
