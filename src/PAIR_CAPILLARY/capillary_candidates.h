@@ -109,7 +109,8 @@ class BridgeCandidates : protected Pointers {
   {
     return (li > 0.0) & !(li * (ri + rmax_all) < (1.0 - 1e-12) * vmin_type[ti] * ri);
   }
-  int make_payers(NeighList *list);  Capillary::BridgeShares shares(const Capillary::LiquidCoeff &, int i, int j);
+  int make_payers(NeighList *list);
+  Capillary::BridgeShares shares(const Capillary::LiquidCoeff &, int i, int j);
 };
 
 }    // namespace LAMMPS_NS
