@@ -33,6 +33,17 @@ check_least() {
   awk -v x="$least" 'BEGIN { exit !(x >= 2.0 / 3.0) }' \
     || { echo "make_beds: V_b = $vbf: a member has $least V_b left, below 2/3 V_b: raise its wetf"; exit 1; }
 }
+# the probe stage into OUT at V_b = VBF with wetf WETF at SIZE, launched by the words after
+# (mpirun ..., or none for one rank), its paths made relative, its liquid checked
+run_probe() {
+  local out=$1 vbf=$2 wetf=$3 size=$4
+  shift 4
+  "$@" "$LMP" -in in.probe -var plugin "$PLUGIN" -var size "$size" -var out "$out" \
+    -var Vbf "$vbf" -var wetf "$wetf" -var liqcheck 1 -log "$out/log.probe" > "$out/screen.probe" 2>&1 \
+    || { tail -20 "$out/screen.probe"; exit 1; }
+  sed -i "s|$here/||g" "$out/log.probe"
+  check_least "$vbf" "$out/log.probe"
+}
 if [ -n "${PAPER:-}" ]; then
   walls=$dir/../paper/walls.data
   [ -f "$walls" ] || { echo "make_beds: $walls is missing: run ../paper/make_bed.sh first"; exit 1; }
@@ -40,11 +51,7 @@ if [ -n "${PAPER:-}" ]; then
     out=$dir/paper-vb$vbf
     mkdir -p "$out"
     ln -sf ../../paper/walls.data "$out/walls.data"
-    "$LMP" -in in.probe -var plugin "$PLUGIN" -var size paper -var out "$out" \
-      -var Vbf "$vbf" -var wetf 12 -var liqcheck 1 -log "$out/log.probe" > "$out/screen.probe" 2>&1 \
-      || { tail -20 "$out/screen.probe"; exit 1; }
-    sed -i "s|$here/||g" "$out/log.probe"
-    check_least "$vbf" "$out/log.probe"
+    run_probe "$out" "$vbf" 12 paper
     md5sum "$out/agg.restart" | sed "s| .*/\(paper-vb[^/]*/agg.restart\)$|  \1|" | tee "$out/agg.restart.md5"
   done
   exit 0
@@ -63,10 +70,7 @@ for pair in 1e-3:12 5e-3:12 2.5e-2:12 1e-1:12; do
   out=$dir/vb$vbf
   mkdir -p "$out"
   ln -sf ../bed/walls.data "$out/walls.data"
-  $MPIRUN -np 2 "$LMP" -in in.probe -var plugin "$PLUGIN" -var size reduced -var out "$out" \
-    -var Vbf "$vbf" -var wetf "$wetf" -var liqcheck 1 -log "$out/log.probe" > "$out/screen.probe" 2>&1 \
-    || { tail -20 "$out/screen.probe"; exit 1; }
-  sed -i "s|$here/||g" "$out/log.probe"
-  check_least "$vbf" "$out/log.probe"
+  # shellcheck disable=SC2086
+  run_probe "$out" "$vbf" "$wetf" reduced $MPIRUN -np 2
   md5sum "$out/agg.restart" | sed "s| .*/\(vb[^/]*/agg.restart\)$|  \1|"
 done
